@@ -34,6 +34,7 @@ nlohmann::json result_to_json(const Result& r, std::uint64_t campaign_seed) {
   j["constraint_evaluations"] = r.constraint_evaluations;
   j["gradient_evaluations"] = r.gradient_evaluations;
   j["failed_evaluations"] = r.failed_evaluations;
+  j["diverged_evaluations"] = r.diverged_evaluations;
   j["iterations"] = r.iterations;
   j["wall_seconds"] = r.wall_seconds;
   nlohmann::json trace = nlohmann::json::array();

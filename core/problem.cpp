@@ -122,6 +122,7 @@ const EvalRecord& Problem::evaluate(std::span<const double> x) {
   rec.eval.c.assign(in.n_constraints(), std::numeric_limits<double>::quiet_NaN());
   rec.eval.metrics.clear();
   rec.eval.failed = false;
+  rec.eval.diverged = false;
   rec.eval.failure_reason.clear();
   model_.evaluate(x, rec.eval);
   ++evaluations_;
@@ -150,6 +151,7 @@ const EvalRecord& Problem::evaluate(std::span<const double> x) {
       }
     }
   }
+  if (rec.eval.diverged) ++diverged_evaluations_;
   if (rec.eval.failed) {
     ++failed_evaluations_;
     rec.violation = std::numeric_limits<double>::infinity();

@@ -151,6 +151,8 @@ class Problem {
   std::int64_t constraint_evaluations() const { return constraint_evaluations_; }
   std::int64_t gradient_evaluations() const { return gradient_evaluations_; }
   std::int64_t failed_evaluations() const { return failed_evaluations_; }
+  /// Evaluations whose simulation diverged (Evaluation::diverged; not counted as failed).
+  std::int64_t diverged_evaluations() const { return diverged_evaluations_; }
   double elapsed_seconds() const;
   /// Best evaluated point so far (feasibility first); has_best() is false until one non-failed
   /// evaluation happened.
@@ -172,6 +174,7 @@ class Problem {
   std::int64_t constraint_evaluations_ = 0;
   std::int64_t gradient_evaluations_ = 0;
   std::int64_t failed_evaluations_ = 0;
+  std::int64_t diverged_evaluations_ = 0;
   bool has_best_ = false;
   bool target_hit_ = false;
   EvalRecord best_;

@@ -44,13 +44,17 @@ struct ProblemInfo {
 
 /// Everything one evaluation of a point yields. A model fills f, c (size n_eq + n_ineq) and metrics
 /// (size metric_names.size(), or leaves it empty). A model that cannot evaluate the point (a
-/// simulation that diverged, say) sets failed = true and a reason; that is data, not an error.
+/// point at all (a bug, bad input, a singular system) sets failed = true and a reason; that is data,
+/// not an error. A simulation that diverged is NOT a failed evaluation: the model reports finite f and c
+/// (e.g. a stability constraint 1 - t_fail/T, so solvers can rank diverging points by how long they
+/// survived), sets diverged = true, and the handle counts it separately.
 struct Evaluation {
   double f = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> c;
   std::vector<double> metrics;
   bool failed = false;
-  std::string failure_reason;
+  bool diverged = false;  ///< the simulation behind this point diverged (data, counted on its own)
+  std::string failure_reason;  ///< why it failed or diverged (empty otherwise)
 };
 
 template <class M>

@@ -55,6 +55,7 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
   r.constraint_evaluations = problem.constraint_evaluations();
   r.gradient_evaluations = problem.gradient_evaluations();
   r.failed_evaluations = problem.failed_evaluations();
+  r.diverged_evaluations = problem.diverged_evaluations();
   r.trace = problem.trace();
   if (problem.has_best()) {
     const EvalRecord& b = problem.best();

@@ -70,7 +70,8 @@ struct Result {
   std::int64_t evaluations = 0;
   std::int64_t constraint_evaluations = 0;
   std::int64_t gradient_evaluations = 0;
-  std::int64_t failed_evaluations = 0;
+  std::int64_t failed_evaluations = 0;   ///< evaluations with no usable value (bug, bad input)
+  std::int64_t diverged_evaluations = 0; ///< evaluations whose simulation diverged (ranked, not failed)
   std::int64_t iterations = 0;
   double wall_seconds = 0.0;
   std::vector<TracePoint> trace;

@@ -66,6 +66,29 @@ TEST(ProblemHandle, NonFiniteObjectiveIsAFailedEvaluationNotACrash) {
   EXPECT_TRUE(std::isinf(tb::constraint_violation(p.info(), r.eval)));
 }
 
+// A model that marks points with x0 < 0 as diverged simulations: finite f and c, ranked as data.
+struct DivergingToy : Toy {
+  void evaluate(std::span<const double> x, tb::Evaluation& out) const {
+    Toy::evaluate(x, out);
+    out.diverged = x[0] < 0.0;
+  }
+};
+
+TEST(ProblemHandle, DivergedEvaluationsAreCountedApartFromFailedOnes) {
+  tb::Problem p{tb::AnyModel(DivergingToy{})};
+  const std::vector<double> diverged{-0.5, 0.5}, failed{1.8, 0.0}, ok{0.5, 0.5};
+  const auto& r = p.evaluate(diverged);
+  EXPECT_TRUE(r.eval.diverged);
+  EXPECT_FALSE(r.eval.failed);
+  EXPECT_TRUE(p.has_best());  // a diverged point is ranked, not discarded
+  p.evaluate(failed);
+  p.evaluate(ok);
+  EXPECT_FALSE(p.last().eval.diverged);  // the flag is reset for every evaluation
+  EXPECT_EQ(p.diverged_evaluations(), 1);
+  EXPECT_EQ(p.failed_evaluations(), 1);
+  EXPECT_EQ(p.evaluations(), 3);
+}
+
 TEST(ProblemHandle, BudgetStopsBeforeTheNextEvaluation) {
   tb::Budget b;
   b.max_evaluations = 2;
