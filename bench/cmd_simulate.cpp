@@ -103,6 +103,8 @@ int run_simulate(const SimulateArgs& args) {
     std::printf("max |Q1|     %.6e m^3/s\nmax |Q2|     %.6e m^3/s\n", r.max_flow_chamber1_m3s, r.max_flow_chamber2_m3s);
     std::printf("p1           [%.6g, %.6g] Pa\np2           [%.6g, %.6g] Pa\n", r.p1_min_Pa, r.p1_max_Pa, r.p2_min_Pa,
                 r.p2_max_Pa);
+    std::printf("integration  %s, %d substeps per period (%d run%s, last change %.2g%s)\n", r.options.scheme.c_str(),
+                r.substeps, r.runs, r.runs == 1 ? "" : "s", r.refinement_change, r.converged ? "" : ", NOT converged");
     std::printf("sim time     %.3f ms\n", 1e3 * r.sim_seconds);
   }
   return r.failed ? 3 : 0;

@@ -17,6 +17,7 @@
 #include <numbers>
 #include <string>
 
+#include "problems/servo/scalar.hpp"
 #include "problems/trajectory/trajectory.hpp"
 
 namespace tb {
@@ -76,15 +77,26 @@ struct Gains {
   static Gains optimized() { return {46.01, 3891.38, 335.96}; }
 };
 
-/// What the controller reads at sample t_k.
-struct ControlInput {
-  double y_m = 0.0;         ///< measured position [m]
-  double v_ms = 0.0;        ///< measured velocity [m/s]
-  double p1_Pa = 0.0;       ///< measured chamber-1 pressure [Pa]
-  double p2_Pa = 0.0;       ///< measured chamber-2 pressure [Pa]
-  double a_hat_ms2 = 0.0;   ///< acceleration estimate (backward difference of v; a_d at k = 0) [m/s^2]
-  traj::RefSample ref;      ///< reference y_d, v_d, a_d, j_d at t_k
+/// The gains as values of the scalar type the simulation runs in (problems/servo/scalar.hpp).
+template <class T>
+struct GainSet {
+  T Kp_1s;      ///< [1/s]
+  T Kd_Nsm;     ///< [N s/m]
+  T lambda_1s;  ///< [1/s]
 };
+inline GainSet<double> gain_set(const Gains& g) { return {g.Kp_1s, g.Kd_Nsm, g.lambda_1s}; }
+
+/// What the controller reads at sample t_k.
+template <class T>
+struct BasicControlInput {
+  T y_m{};         ///< measured position [m]
+  T v_ms{};        ///< measured velocity [m/s]
+  T p1_Pa{};       ///< measured chamber-1 pressure [Pa]
+  T p2_Pa{};       ///< measured chamber-2 pressure [Pa]
+  T a_hat_ms2{};   ///< acceleration estimate (backward difference of v; a_d at k = 0) [m/s^2]
+  traj::RefSample ref;  ///< reference y_d, v_d, a_d, j_d at t_k
+};
+using ControlInput = BasicControlInput<double>;
 
 /// Valve branch chosen by the controller from sign(N).
 enum class ValveBranch {
@@ -93,58 +105,64 @@ enum class ValveBranch {
 };
 
 /// Everything one evaluation of the control law computes (for tests and diagnostics).
-struct ControlOutput {
-  double u_V = 0.0;          ///< command after the clamp to [-u_max, u_max] [V]
-  double u_raw_V = 0.0;      ///< N / D before the clamp [V]
-  double N = 0.0;            ///< numerator of eq. (9) [N/s]
-  double D = 0.0;            ///< denominator of eq. (9) [N/(s V)], > 0
-  double g1 = 0.0;           ///< square root used for chamber 1 [sqrt(Pa)]
-  double g2 = 0.0;           ///< square root used for chamber 2 [sqrt(Pa)]
-  ValveBranch branch = ValveBranch::extend;
-  double e_m = 0.0;          ///< position error y - y_d [m]
-  double z_ms = 0.0;         ///< sliding variable de + lambda e [m/s]
-  double F_H_N = 0.0;        ///< measured hydraulic force A1 p1 - A2 p2 (nominal areas) [N]
-  double F_Hd_N = 0.0;       ///< desired hydraulic force, eq. (3) [N]
-  double dF_Hd_Ns = 0.0;     ///< its time derivative [N/s]
-};
+template <class T>
+struct BasicControlOutput {
+  T u_V{};          ///< command after the clamp to [-u_max, u_max] [V]
+  T u_raw_V{};      ///< N / D before the clamp [V]
+  T N{};            ///< numerator of eq. (9) [N/s]
+  T D{};            ///< denominator of eq. (9) [N/(s V)], > 0
+  T g1{};           ///< square root used for chamber 1 [sqrt(Pa)]
+  T g2{};           ///< square root used for chamber 2 [sqrt(Pa)]
+  typename ScalarTraits<T>::Mask extend{};  ///< true where N >= 0 (ValveBranch::extend)
+  T e_m{};          ///< position error y - y_d [m]
+  T de_ms{};        ///< velocity error v - v_d [m/s]
+  T dde_ms2{};      ///< acceleration error a_hat - a_d [m/s^2]
+  T z_ms{};         ///< sliding variable de + lambda e [m/s]
+  T F_H_N{};        ///< measured hydraulic force A1 p1 - A2 p2 (nominal areas) [N]
+  T F_Hd_N{};       ///< desired hydraulic force, eq. (3) [N]
+  T dF_Hd_Ns{};     ///< its time derivative [N/s]
 
-/// The control law of SPEC section 2 as a pure function of one sample.
-inline ControlOutput control_law(const ControllerParams& c, const Gains& g, const ControlInput& in) {
-  ControlOutput o;
+  ValveBranch branch() const { return extend ? ValveBranch::extend : ValveBranch::retract; }
+};
+using ControlOutput = BasicControlOutput<double>;
+
+/// The control law of SPEC section 2 as a pure function of one sample, in any scalar type.
+template <class T>
+BasicControlOutput<T> control_law(const ControllerParams& c, const GainSet<T>& g, const BasicControlInput<T>& in) {
+  BasicControlOutput<T> o;
   const auto& r = in.ref;
-  const double lam = g.lambda_1s;
-  const double e = in.y_m - r.q_m;
-  const double de = in.v_ms - r.v_ms;
-  const double dde = in.a_hat_ms2 - r.a_ms2;
-  const double v_r = r.v_ms - lam * e;
-  const double a_r = r.a_ms2 - lam * de;
-  const double j_r = r.j_ms3 - lam * dde;
-  const double z = de + lam * e;
-  const double dz = dde + lam * de;
-  const double F_Hd = c.M * a_r + c.B * v_r - g.Kd_Nsm * z;
-  const double dF_Hd = c.M * j_r + c.B * a_r - g.Kd_Nsm * dz;
-  const double F_H = c.A1 * in.p1_Pa - c.A2 * in.p2_Pa;
-  const double f1 = c.beta / (c.V10 + c.A1 * in.y_m);
-  const double f2 = c.beta / (c.V20 + c.A2 * (c.L - in.y_m));
-  const double N = dF_Hd - g.Kp_1s * (F_H - F_Hd) + (c.A1 * c.A1 * f1 + c.A2 * c.A2 * f2) * in.v_ms;
-  double g1, g2;
-  if (N >= 0.0) {
-    o.branch = ValveBranch::extend;
-    g1 = std::sqrt(std::max(c.ps - in.p1_Pa, c.sqrt_floor));
-    g2 = std::sqrt(std::max(in.p2_Pa - c.p0, c.sqrt_floor));
-  } else {
-    o.branch = ValveBranch::retract;
-    g1 = std::sqrt(std::max(in.p1_Pa - c.p0, c.sqrt_floor));
-    g2 = std::sqrt(std::max(c.ps - in.p2_Pa, c.sqrt_floor));
-  }
-  const double D = c.A1 * f1 * c.Kv1 * g1 + c.A2 * f2 * c.Kv2 * g2;
+  const T& lam = g.lambda_1s;
+  const T e = in.y_m - r.q_m;
+  const T de = in.v_ms - r.v_ms;
+  const T dde = in.a_hat_ms2 - r.a_ms2;
+  const T v_r = r.v_ms - lam * e;
+  const T a_r = r.a_ms2 - lam * de;
+  const T j_r = r.j_ms3 - lam * dde;
+  const T z = de + lam * e;
+  const T dz = dde + lam * de;
+  const T F_Hd = c.M * a_r + c.B * v_r - g.Kd_Nsm * z;
+  const T dF_Hd = c.M * j_r + c.B * a_r - g.Kd_Nsm * dz;
+  const T F_H = c.A1 * in.p1_Pa - c.A2 * in.p2_Pa;
+  const T f1 = c.beta / (c.V10 + c.A1 * in.y_m);
+  const T f2 = c.beta / (c.V20 + c.A2 * (c.L - in.y_m));
+  const T N = dF_Hd - g.Kp_1s * (F_H - F_Hd) + (c.A1 * c.A1 * f1 + c.A2 * c.A2 * f2) * in.v_ms;
+  const auto extend = N >= 0.0;
+  const T arg1 = select(extend, T(c.ps - in.p1_Pa), T(in.p1_Pa - c.p0));
+  const T arg2 = select(extend, T(in.p2_Pa - c.p0), T(c.ps - in.p2_Pa));
+  using std::sqrt;
+  const T g1 = sqrt(select(arg1 > c.sqrt_floor, arg1, T(c.sqrt_floor)));
+  const T g2 = sqrt(select(arg2 > c.sqrt_floor, arg2, T(c.sqrt_floor)));
+  const T D = c.A1 * f1 * c.Kv1 * g1 + c.A2 * f2 * c.Kv2 * g2;
   o.N = N;
   o.D = D;
   o.g1 = g1;
   o.g2 = g2;
+  o.extend = extend;
   o.u_raw_V = N / D;
-  o.u_V = std::clamp(o.u_raw_V, -c.u_max, c.u_max);
+  o.u_V = clamp(o.u_raw_V, -c.u_max, c.u_max);
   o.e_m = e;
+  o.de_ms = de;
+  o.dde_ms2 = dde;
   o.z_ms = z;
   o.F_H_N = F_H;
   o.F_Hd_N = F_Hd;
@@ -152,25 +170,40 @@ inline ControlOutput control_law(const ControllerParams& c, const Gains& g, cons
   return o;
 }
 
-/// The sampled controller with its one piece of state, the previous velocity sample for a_hat.
-class CascadeController {
+inline ControlOutput control_law(const ControllerParams& c, const Gains& g, const ControlInput& in) {
+  return control_law<double>(c, gain_set(g), in);
+}
+
+/// The sampled controller with its one piece of state, the previous velocity sample for a_hat. This is
+/// the controller the closed-loop simulation runs.
+template <class T>
+class BasicCascadeController {
  public:
-  CascadeController(const ControllerParams& params, const Gains& gains) : c_(params), g_(gains) {}
+  BasicCascadeController(const ControllerParams& params, const GainSet<T>& gains)
+      : c_(params), g_(gains), inv_Ts_(1.0 / params.Ts) {}
 
   /// One sample: measured state and reference at t_k. The first call (k = 0) uses a_hat = a_d.
-  ControlOutput update(double y_m, double v_ms, double p1_Pa, double p2_Pa, const traj::RefSample& ref) {
-    const double a_hat = first_ ? ref.a_ms2 : (v_ms - v_prev_) / c_.Ts;
+  BasicControlOutput<T> update(const T& y_m, const T& v_ms, const T& p1_Pa, const T& p2_Pa,
+                               const traj::RefSample& ref) {
+    const T a_hat = first_ ? T(ref.a_ms2) : T((v_ms - v_prev_) * inv_Ts_);
     first_ = false;
     v_prev_ = v_ms;
-    return control_law(c_, g_, {y_m, v_ms, p1_Pa, p2_Pa, a_hat, ref});
+    return control_law(c_, g_, BasicControlInput<T>{y_m, v_ms, p1_Pa, p2_Pa, a_hat, ref});
   }
   void reset() { first_ = true; }
 
  private:
   ControllerParams c_;
-  Gains g_;
-  double v_prev_ = 0.0;
+  GainSet<T> g_;
+  double inv_Ts_;
+  T v_prev_{};
   bool first_ = true;
+};
+
+class CascadeController : public BasicCascadeController<double> {
+ public:
+  CascadeController(const ControllerParams& params, const Gains& gains)
+      : BasicCascadeController<double>(params, gain_set(gains)) {}
 };
 
 }  // namespace tb::servo

@@ -28,12 +28,25 @@ PlantState initial_state(const PlantParams& p, double y0_m) {
 
 double hydraulic_force(const PlantParams& p, const PlantState& x) { return p.A1 * x.p1_Pa - p.A2 * x.p2_Pa; }
 
+namespace {
+detail::X<double> to_x(const PlantState& s) { return {s.y_m, s.v_ms, s.p1_Pa, s.p2_Pa, s.xv_V}; }
+PlantState from_x(const detail::X<double>& x) { return {x.y, x.v, x.p1, x.p2, x.xv}; }
+detail::StepScheme step_scheme(Scheme s) {
+  switch (s) {
+    case Scheme::ros3: return detail::StepScheme::ros3;
+    case Scheme::rk4: return detail::StepScheme::rk4;
+    case Scheme::ros4: break;
+  }
+  return detail::StepScheme::ros4;
+}
+}  // namespace
+
 PlantRates plant_rates(const PlantParams& p, const PlantState& x, double u_V) {
   const detail::Kernel k(p);
   const double s = k.sat(u_V);
-  detail::X xx = detail::to_x(x);
+  detail::X<double> xx = to_x(x);
   if (k.ideal) xx.xv = s;
-  detail::X d;
+  detail::X<double> d;
   k.eval(xx, s, d);
   return {d.y, d.v, d.p1, d.p2, d.xv};
 }
@@ -41,12 +54,12 @@ PlantRates plant_rates(const PlantParams& p, const PlantState& x, double u_V) {
 Eigen::Matrix<double, 5, 5> plant_jacobian(const PlantParams& p, const PlantState& x, double u_V) {
   const detail::Kernel k(p);
   const double s = k.sat(u_V);
-  detail::X xx = detail::to_x(x);
+  detail::X<double> xx = to_x(x);
   if (k.ideal) xx.xv = s;
-  detail::X d;
-  detail::Aux a;
+  detail::X<double> d;
+  detail::Aux<double> a;
   k.eval(xx, s, d, a);
-  const detail::Jac J = k.jacobian(xx, d, a);
+  const detail::Jac<double> J = k.jacobian(xx, d, a);
   Eigen::Matrix<double, 5, 5> m = Eigen::Matrix<double, 5, 5>::Zero();
   // order (y, v, p1, p2, xv)
   m(0, 1) = 1.0;
@@ -91,13 +104,13 @@ PlantIntegrator::PlantIntegrator(const PlantParams& p, Scheme scheme, double ste
 
 void PlantIntegrator::advance(PlantState& state, double u_V, long n_steps) const {
   const detail::Kernel k(p_);
-  const detail::Stepper st(k, scheme_, h_);
+  const detail::Stepper st(k, step_scheme(scheme_), h_);
   const double s = k.sat(u_V);
-  detail::X x = detail::to_x(state);
+  detail::X<double> x = to_x(state);
   if (k.ideal) x.xv = s;
-  detail::Aux a;
-  st.advance(x, s, scheme_, n_steps, a);
-  state = detail::from_x(x);
+  detail::Aux<double> a;
+  for (long i = 0; i < n_steps; ++i) st.step(x, s, a, static_cast<detail::X<double>*>(nullptr));
+  state = from_x(x);
 }
 
 }  // namespace tb::servo

@@ -45,10 +45,7 @@ nlohmann::json settings_json(const SimResult& r) {
   s["plant"] = options_json(r.plant, "plant");
   s["controller"] = options_json(r.controller, "controller");
   s["gains"] = options_json(r.gains, "gains");
-  nlohmann::json sim = options_json(r.options, "sim");
-  sim["substeps_per_period"] = r.substeps;
-  sim["step_s"] = num(r.step_s);
-  s["sim"] = sim;
+  s["sim"] = options_json(r.options, "sim");
   s["trajectory"] = {{"name", r.trajectory_name}, {"duration_s", num(r.duration_s)}};
   return s;
 }
@@ -66,11 +63,19 @@ nlohmann::json to_json(const SimResult& r) {
   j["p2_min_Pa"] = num(r.p2_min_Pa);
   j["p2_max_Pa"] = num(r.p2_max_Pa);
   j["failed"] = r.failed;
+  j["diverged"] = r.diverged;
   j["failure_reason"] = r.failure_reason;
   j["failure_time_s"] = r.failure_time_s ? num(*r.failure_time_s) : nlohmann::json(nullptr);
   j["sim_seconds"] = num(r.sim_seconds);
   j["samples_planned"] = r.samples_planned;
   j["samples_done"] = r.samples_done;
+  j["integration"] = {{"substeps_per_period", r.substeps},
+                      {"step_s", num(r.step_s)},
+                      {"runs", r.runs},
+                      {"substeps_total", r.substeps_total},
+                      {"stressed_periods", r.stressed_periods},
+                      {"refinement_change", num(r.refinement_change)},
+                      {"converged", r.converged}};
   j["settings"] = settings_json(r);
   return j;
 }

@@ -8,16 +8,24 @@
 #include <vector>
 
 #include "core/options.hpp"
-#include "problems/servo/plant_kernel.hpp"
+#include "problems/servo/closed_loop.hpp"
 
 namespace tb::servo {
 
 void SimOptions::bind(tb::OptionBinder& b, const std::string& prefix) {
   b.add_choice(prefix + "scheme", scheme, {"ros4", "ros3", "rk4"},
                "plant integrator: ros4 (L-stable 4th-order Rosenbrock, default), ros3 (L-stable 3rd-order "
-               "Rosenbrock, faster) or rk4 (explicit reference, needs max_step < 1.9e-4 s)");
-  b.add(prefix + "max_step", max_step_s, "largest integration step [s]; steps per period = ceil(Ts / max_step)",
+               "Rosenbrock) or rk4 (explicit reference, fixed substeps, needs max_step < 1.9e-4 s)");
+  b.add(prefix + "tol", tol,
+        "tolerance of the embedded error estimate per substep; above it the run is checked against finer ones "
+        "(0 = fixed substeps of max_step, no check; rk4: always fixed)",
+        {.min = 0.0, .max = 1.0});
+  b.add(prefix + "check", check, "relative agreement of every metric between successive refinements",
+        {.min = 1e-12, .max = 1.0});
+  b.add(prefix + "max_step", max_step_s, "largest integration substep [s]; substeps per period >= ceil(Ts / max_step)",
         {.min = 1e-8, .max = 0.1});
+  b.add(prefix + "max_substeps", max_substeps, "most substeps per controller period the refinement may reach",
+        {.min = 1, .max = kMaxStepsPerPeriod});
   b.add(prefix + "record", record_series, "keep the per-sample series (needed for CSV output)");
 }
 
@@ -29,28 +37,101 @@ std::string fmt_g(double v) {
   return buf;
 }
 
-// Largest number of samples one simulation may take (guards against a hang from absurd settings).
+// Largest number of samples one simulation may take, and largest number of integration substeps of
+// one run (about 10 s of work with RK4): settings beyond them are refused, not run for minutes.
 constexpr std::int64_t kMaxSamples = 100'000'000;
-constexpr std::int64_t kMaxStepsPerPeriod = 100'000;
+constexpr double kMaxRunSubsteps = 1e8;
 
-// Returns an empty string when the sampled state is valid, else the reason.
-std::string check_state(const detail::X& x, const PlantParams& p) {
-  if (!(std::isfinite(x.y) && std::isfinite(x.v) && std::isfinite(x.p1) && std::isfinite(x.p2) &&
-        std::isfinite(x.xv))) {
-    return "non-finite plant state (y = " + fmt_g(x.y) + " m, v = " + fmt_g(x.v) + " m/s, p1 = " + fmt_g(x.p1) +
-           " Pa, p2 = " + fmt_g(x.p2) + " Pa, xv = " + fmt_g(x.xv) + " V)";
+// One cycle with m substeps per period into res (metrics, series, failure); returns its statistics.
+detail::LoopStats run_once(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
+                           const traj::Trajectory& reference, detail::LoopSettings ls, bool record, SimResult& res) {
+  const detail::Kernel kern(plant);
+  auto& ser = res.series;
+  std::vector<double>* const columns[] = {&ser.t_s,   &ser.y_d_m, &ser.y_m,  &ser.e_m,    &ser.v_ms,  &ser.u_V,
+                                          &ser.p1_Pa, &ser.p2_Pa, &ser.xv_V, &ser.q1_m3s, &ser.q2_m3s};
+  for (auto* v : columns) v->clear();
+  if (record) {
+    for (auto* v : columns) v->reserve(static_cast<std::size_t>(ls.N + 1));
   }
-  if (!(x.y >= 0.0 && x.y <= p.L)) {
-    return "position y = " + fmt_g(x.y) + " m left the stroke [0, L = " + fmt_g(p.L) + " m]";
-  }
-  const double pmax = 2.0 * p.ps;
-  if (!(x.p1 >= 0.0 && x.p1 <= pmax)) {
-    return "pressure p1 = " + fmt_g(x.p1) + " Pa left [0, 2 ps = " + fmt_g(pmax) + " Pa]";
-  }
-  if (!(x.p2 >= 0.0 && x.p2 <= pmax)) {
-    return "pressure p2 = " + fmt_g(x.p2) + " Pa left [0, 2 ps = " + fmt_g(pmax) + " Pa]";
-  }
-  return {};
+
+  double max_q1 = 0.0, max_q2 = 0.0;
+  double p1_lo = std::numeric_limits<double>::infinity(), p1_hi = -p1_lo, p2_lo = p1_lo, p2_hi = -p1_lo;
+  auto sink = [&](std::int64_t, double t, const traj::RefSample& ref, const detail::X<double>& xk,
+                  const ControlOutput& co, const detail::Aux<double>& a0) {
+    max_q1 = std::max(max_q1, std::fabs(a0.q1));
+    max_q2 = std::max(max_q2, std::fabs(a0.q2));
+    p1_lo = std::min(p1_lo, xk.p1);
+    p1_hi = std::max(p1_hi, xk.p1);
+    p2_lo = std::min(p2_lo, xk.p2);
+    p2_hi = std::max(p2_hi, xk.p2);
+    if (record) {
+      ser.t_s.push_back(t);
+      ser.y_d_m.push_back(ref.q_m);
+      ser.y_m.push_back(xk.y);
+      ser.e_m.push_back(co.e_m);
+      ser.v_ms.push_back(xk.v);
+      ser.u_V.push_back(co.u_V);
+      ser.p1_Pa.push_back(xk.p1);
+      ser.p2_Pa.push_back(xk.p2);
+      ser.xv_V.push_back(xk.xv);
+      ser.q1_m3s.push_back(a0.q1);
+      ser.q2_m3s.push_back(a0.q2);
+    }
+  };
+
+  const PlantState s0 = initial_state(plant, reference.at(0.0).q_m);
+  const detail::X<double> x0{s0.y_m, s0.v_ms, s0.p1_Pa, s0.p2_Pa, s0.xv_V};
+  detail::LoopMetrics<double> lm;
+  detail::LoopStats stats;
+  const detail::LoopFailure f =
+      detail::run_closed_loop<double>(kern, ctrl, gain_set(gains), reference, ls, x0, lm, stats, sink);
+
+  res.failed = f.failed;
+  res.diverged = f.failed;
+  res.failure_reason = f.reason;
+  res.failure_time_s.reset();
+  if (f.failed) res.failure_time_s = f.time_s;
+  res.samples_done = lm.samples;
+  res.substeps = ls.m;
+  res.step_s = ls.Ts / ls.m;
+  const double n = static_cast<double>(std::max<std::int64_t>(lm.samples, 1));
+  const bool any = lm.samples > 0;
+  res.max_error_m = any ? lm.max_abs_e : 0.0;
+  res.rms_error_m = any ? std::sqrt(lm.sse / n) : 0.0;
+  res.rms_u_V = any ? std::sqrt(lm.ssu / n) : 0.0;
+  res.max_abs_u_V = any ? lm.max_abs_u : 0.0;
+  res.max_flow_chamber1_m3s = any ? max_q1 : 0.0;
+  res.max_flow_chamber2_m3s = any ? max_q2 : 0.0;
+  res.p1_min_Pa = any ? p1_lo : 0.0;
+  res.p1_max_Pa = any ? p1_hi : 0.0;
+  res.p2_min_Pa = any ? p2_lo : 0.0;
+  res.p2_max_Pa = any ? p2_hi : 0.0;
+  return stats;
+}
+
+double relative_change(double a, double b) {
+  const double scale = std::max(std::fabs(a), std::fabs(b));
+  return scale > 0.0 ? std::fabs(a - b) / scale : 0.0;
+}
+
+// The largest relative change between two runs of the same cycle: over every metric when both ran to
+// the end; over the failure time (relative to T) when both failed; 1 when only one failed.
+double change_between(const SimResult& a, const SimResult& b) {
+  if (a.failed != b.failed) return 1.0;
+  if (a.failed) return std::fabs(*a.failure_time_s - *b.failure_time_s) / std::max(a.duration_s, 1e-300);
+  const double pairs[][2] = {{a.max_error_m, b.max_error_m},
+                             {a.rms_error_m, b.rms_error_m},
+                             {a.rms_u_V, b.rms_u_V},
+                             {a.max_abs_u_V, b.max_abs_u_V},
+                             {a.max_flow_chamber1_m3s, b.max_flow_chamber1_m3s},
+                             {a.max_flow_chamber2_m3s, b.max_flow_chamber2_m3s},
+                             {a.p1_min_Pa, b.p1_min_Pa},
+                             {a.p1_max_Pa, b.p1_max_Pa},
+                             {a.p2_min_Pa, b.p2_min_Pa},
+                             {a.p2_max_Pa, b.p2_max_Pa}};
+  double worst = 0.0;
+  for (const auto& p : pairs) worst = std::max(worst, relative_change(p[0], p[1]));
+  return worst;
 }
 
 }  // namespace
@@ -85,8 +166,16 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
   const auto scheme = scheme_from_string(options.scheme);
   if (!scheme) return fail_setup("unknown scheme '" + options.scheme + "'; valid: ros4, ros3, rk4");
   if (!(std::isfinite(options.max_step_s) && options.max_step_s > 0.0)) {
-    return fail_setup("max_step_s must be finite and > 0, got " + fmt_g(options.max_step_s));
+    return fail_setup("sim.max_step must be finite and > 0, got " + fmt_g(options.max_step_s));
   }
+  if (!(std::isfinite(options.tol) && options.tol >= 0.0)) {
+    return fail_setup("sim.tol must be finite and >= 0, got " + fmt_g(options.tol));
+  }
+  if (!(std::isfinite(options.check) && options.check > 0.0)) {
+    return fail_setup("sim.check must be finite and > 0, got " + fmt_g(options.check));
+  }
+  // rk4 has no error estimate: it always takes fixed substeps of max_step (tol is ignored).
+  const double tol = *scheme == Scheme::rk4 ? 0.0 : options.tol;
   const double T = res.duration_s;
   if (!(std::isfinite(T) && T >= 0.0)) return fail_setup("trajectory duration is not a finite value >= 0");
 
@@ -100,11 +189,17 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
   const auto N = static_cast<std::int64_t>(std::fabs(periods - nearest) < 1e-6 ? nearest : std::floor(periods));
   const double steps_d = std::ceil(Ts / options.max_step_s - 1e-9);
   if (!(steps_d <= static_cast<double>(kMaxStepsPerPeriod))) {
-    return fail_setup("Ts / max_step = " + fmt_g(steps_d) + " steps per period is more than the limit of " +
+    return fail_setup("Ts / sim.max_step = " + fmt_g(steps_d) + " substeps per period is more than the limit of " +
                       std::to_string(kMaxStepsPerPeriod));
   }
-  const int m = std::max(1, static_cast<int>(steps_d));
-  const double h = Ts / m;
+  const int m_min = std::max(1, static_cast<int>(steps_d));
+  const int m_max = tol > 0.0 ? std::max(m_min, std::min(options.max_substeps, kMaxStepsPerPeriod)) : m_min;
+  if (static_cast<double>(N) * m_max > kMaxRunSubsteps) {
+    return fail_setup(fmt_g(static_cast<double>(N) * m_max) + " integration substeps in one run (" + std::to_string(N) +
+                      " periods x " + std::to_string(m_max) + " substeps) is more than the limit of " +
+                      fmt_g(kMaxRunSubsteps) + "; raise sim.max_step or lower sim.max_substeps");
+  }
+  const double h = Ts / m_min;
   if (*scheme == Scheme::rk4) {
     // RK4 is stable on the negative real axis up to |lambda h| = 2.785; the friction eigenvalue near v = 0 is
     // -(B + Fc / vs) / M. Beyond that the explicit scheme produces numbers that mean nothing.
@@ -112,106 +207,48 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
     const double h_max = 2.7 / lam;
     if (h > h_max) {
       return fail_setup("rk4 step " + fmt_g(h) + " s exceeds its stability limit of about " + fmt_g(h_max) +
-                        " s for this plant (friction stiffness); lower max_step or use ros4");
+                        " s for this plant (friction stiffness); lower sim.max_step or use ros4");
     }
   }
   res.samples_planned = N + 1;
-  res.substeps = m;
-  res.step_s = h;
 
-  const detail::Kernel kern(plant);
-  const detail::Stepper stepper(kern, *scheme, h);
-  const bool record = options.record_series;
-  auto& ser = res.series;
-  std::vector<double>* const columns[] = {&ser.t_s,   &ser.y_d_m, &ser.y_m,  &ser.e_m,    &ser.v_ms,  &ser.u_V,
-                                          &ser.p1_Pa, &ser.p2_Pa, &ser.xv_V, &ser.q1_m3s, &ser.q2_m3s};
-  if (record) {
-    for (auto* v : columns) v->resize(static_cast<std::size_t>(N + 1));
-  }
+  detail::LoopSettings ls;
+  ls.scheme = *scheme == Scheme::ros3 ? detail::StepScheme::ros3
+              : *scheme == Scheme::rk4 ? detail::StepScheme::rk4
+                                       : detail::StepScheme::ros4;
+  ls.Ts = Ts;
+  ls.N = N;
+  ls.m = m_min;
+  ls.tol = tol;
 
-  const PlantState x0 = initial_state(plant, reference.at(0.0).q_m);
-  detail::X x = detail::to_x(x0);
-
-  double max_e = 0.0, sse = 0.0, ssu = 0.0, max_u = 0.0, max_q1 = 0.0, max_q2 = 0.0;
-  double p1_lo = std::numeric_limits<double>::infinity(), p1_hi = -p1_lo, p2_lo = p1_lo, p2_hi = -p1_lo;
-  double v_prev = 0.0;
-  std::int64_t done = 0;
-  const double inv_Ts = 1.0 / Ts;
-
-  for (std::int64_t k = 0; k <= N; ++k) {
-    const double t = static_cast<double>(k) * Ts;
-    // Range and finiteness check of the sampled state (SPEC section 5).
-    if (!(x.y >= 0.0 && x.y <= plant.L && x.p1 >= 0.0 && x.p1 <= 2.0 * plant.ps && x.p2 >= 0.0 &&
-          x.p2 <= 2.0 * plant.ps && std::isfinite(x.v) && std::isfinite(x.xv))) {
-      res.failed = true;
-      res.failure_reason = check_state(x, plant) + " at t = " + fmt_g(t) + " s (sample " + std::to_string(k) + ")";
-      res.failure_time_s = t;
-      break;
+  const detail::LoopStats first = run_once(plant, ctrl, gains, reference, ls, options.record_series, res);
+  res.runs = 1;
+  res.substeps_total = first.substeps;
+  res.stressed_periods = first.stressed_periods;
+  if (tol > 0.0 && (first.stressed_periods > 0 || res.failed)) {
+    // Check against finer runs (2m, 4m, ...) until two agree on what the user reads.
+    ls.tol = 0.0;
+    SimResult prev = res;
+    res.converged = false;
+    while (ls.m < m_max) {
+      ls.m = std::min(2 * ls.m, m_max);
+      SimResult next = res;
+      const detail::LoopStats st = run_once(plant, ctrl, gains, reference, ls, options.record_series, next);
+      ++res.runs;
+      res.substeps_total += st.substeps;
+      const double change = change_between(prev, next);
+      const int runs = res.runs;
+      const std::int64_t total = res.substeps_total;
+      const std::int64_t stressed = res.stressed_periods;
+      res = std::move(next);
+      res.runs = runs;
+      res.substeps_total = total;
+      res.stressed_periods = stressed;
+      res.refinement_change = change;
+      res.converged = change <= options.check;
+      if (res.converged) break;
+      prev = res;
     }
-    const traj::RefSample ref = reference.at(t);
-    const double a_hat = k == 0 ? ref.a_ms2 : (x.v - v_prev) * inv_Ts;
-    v_prev = x.v;
-    const ControlOutput co = control_law(ctrl, gains, {x.y, x.v, x.p1, x.p2, a_hat, ref});
-    const double u = co.u_V;
-    if (!std::isfinite(u)) {
-      res.failed = true;
-      res.failure_reason = "controller output is not finite at t = " + fmt_g(t) + " s (sample " + std::to_string(k) + ")";
-      res.failure_time_s = t;
-      break;
-    }
-    const double s = kern.sat(u);
-    if (kern.ideal) x.xv = s;
-    const detail::X xk = x;  // state at t_k (valve opening for the coming period)
-
-    // Integrate over [t_k, t_{k+1}] with u_k held (none after the last sample); a0 holds the flows
-    // at t_k from the first function evaluation.
-    detail::Aux a0;
-    stepper.advance(x, s, *scheme, k < N ? m : 0, a0);
-
-    const double e = co.e_m;
-    max_e = std::max(max_e, std::fabs(e));
-    sse += e * e;
-    ssu += u * u;
-    max_u = std::max(max_u, std::fabs(u));
-    max_q1 = std::max(max_q1, std::fabs(a0.q1));
-    max_q2 = std::max(max_q2, std::fabs(a0.q2));
-    p1_lo = std::min(p1_lo, xk.p1);
-    p1_hi = std::max(p1_hi, xk.p1);
-    p2_lo = std::min(p2_lo, xk.p2);
-    p2_hi = std::max(p2_hi, xk.p2);
-    if (record) {
-      const auto i = static_cast<std::size_t>(k);
-      ser.t_s[i] = t;
-      ser.y_d_m[i] = ref.q_m;
-      ser.y_m[i] = xk.y;
-      ser.e_m[i] = e;
-      ser.v_ms[i] = xk.v;
-      ser.u_V[i] = u;
-      ser.p1_Pa[i] = xk.p1;
-      ser.p2_Pa[i] = xk.p2;
-      ser.xv_V[i] = xk.xv;
-      ser.q1_m3s[i] = a0.q1;
-      ser.q2_m3s[i] = a0.q2;
-    }
-    ++done;
-  }
-
-  res.samples_done = done;
-  if (record) {
-    for (auto* v : columns) v->resize(static_cast<std::size_t>(done));  // only the samples simulated
-  }
-  if (done > 0) {
-    const double n = static_cast<double>(done);
-    res.max_error_m = max_e;
-    res.rms_error_m = std::sqrt(sse / n);
-    res.rms_u_V = std::sqrt(ssu / n);
-    res.max_abs_u_V = max_u;
-    res.max_flow_chamber1_m3s = max_q1;
-    res.max_flow_chamber2_m3s = max_q2;
-    res.p1_min_Pa = p1_lo;
-    res.p1_max_Pa = p1_hi;
-    res.p2_min_Pa = p2_lo;
-    res.p2_max_Pa = p2_hi;
   }
   return finish();
 }

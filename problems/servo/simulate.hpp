@@ -24,20 +24,40 @@ class OptionBinder;
 
 namespace tb::servo {
 
-/// Integration and recording settings.
+/// Most substeps one controller period may be split into (sim.max_step and sim.max_substeps).
+inline constexpr int kMaxStepsPerPeriod = 100'000;
+
+/// Integration and recording settings (keys sim.scheme, sim.tol, sim.check, sim.max_step,
+/// sim.max_substeps, sim.record). Error control (docs/servo-model.md, section 4):
+///  1. the cycle is integrated with m = ceil(Ts / max_step) equal substeps in every controller period,
+///     measuring the embedded Rosenbrock error estimate of every substep against tol;
+///  2. if some substep's estimate exceeded tol (or the run diverged), the cycle is integrated again with
+///     2m substeps, and so on, until two successive runs agree on every metric (and on the failure
+///     time) within the relative tolerance `check`, or max_substeps is reached; the finer run is kept.
+/// The embedded estimate alone is not a reliable guide in this closed loop (the controller amplifies
+/// errors near a stability boundary, and the friction transition defeats it), so it only decides
+/// whether to check; the check compares what users read: the metrics.
 struct SimOptions {
-  /// "ros4" (default: L-stable 4th-order Rosenbrock, exact Jacobian), "ros3" (L-stable 3rd-order
-  /// Rosenbrock, about 25 % faster, about 5x larger integration error) or "rk4" (explicit reference).
+  /// "ros4" (default: L-stable 4th-order Rosenbrock with an embedded 3rd-order error estimate, exact
+  /// Jacobian), "ros3" (L-stable 3rd-order Rosenbrock, embedded 2nd order) or "rk4" (explicit
+  /// reference; fixed substeps only).
   std::string scheme = "ros4";
-  /// Largest integration step [s]. Each controller period is split into
-  /// ceil(Ts / max_step_s) equal steps; the default 1e-3 s gives one ROS4 step per period at Ts = 1 ms,
-  /// which agrees with a converged solution to better than 1e-4 (relative) on the error metrics
-  /// (docs/servo-model.md). RK4 needs max_step_s below about 1.9e-4 s (friction stiffness).
+  /// Tolerance of the embedded error estimate per substep (dimensionless; it multiplies the
+  /// per-component scales of detail::ErrorScales). 0 switches error control off: every period then
+  /// takes ceil(Ts / max_step) equal substeps and no run is repeated.
+  double tol = 1e-4;
+  /// Relative agreement of the metrics between two successive refinements that ends the refinement.
+  double check = 1e-4;
+  /// Largest integration substep [s]: each controller period has at least ceil(Ts / max_step) equal
+  /// substeps (exactly that many when tol = 0).
   double max_step_s = 1.0e-3;
+  /// Most substeps per period that the refinement may reach; a run still changing by more than `check`
+  /// there is kept and reported as not converged (SimResult::converged = false).
+  int max_substeps = 256;
   /// Keep the per-sample series (t, y_d, y, e, u, p1, p2, flows) in SimResult::series.
   bool record_series = false;
 
-  /// Keys scheme, max_step, record (each prefixed by `prefix`).
+  /// Keys scheme, tol, check, max_step, max_substeps, record (each prefixed by `prefix`).
   void bind(tb::OptionBinder& b, const std::string& prefix);
   void bind(tb::OptionBinder& b) { bind(b, ""); }
 };
@@ -71,14 +91,23 @@ struct SimResult {
   double p2_min_Pa = 0.0, p2_max_Pa = 0.0;  ///< chamber-2 pressure range over the samples [Pa]
 
   bool failed = false;                 ///< diverged, left the physical range, or invalid settings
+  bool diverged = false;               ///< failed because the state left the physical range or became
+                                       ///< non-finite (data: the stability constraint ranks it), not
+                                       ///< because of invalid settings
   std::string failure_reason;          ///< empty unless failed
-  std::optional<double> failure_time_s;  ///< time of the sample where the failure was detected
+  std::optional<double> failure_time_s;  ///< time of the substep where the failure was detected [s]
 
-  double sim_seconds = 0.0;            ///< wall time of the simulation itself [s]
+  double sim_seconds = 0.0;            ///< wall time of the simulation itself, all runs [s]
   std::int64_t samples_planned = 0;    ///< N + 1
   std::int64_t samples_done = 0;       ///< samples that entered the metrics
-  int substeps = 0;                    ///< integration steps per controller period
-  double step_s = 0.0;                 ///< integration step [s]
+  int substeps = 0;                    ///< substeps per controller period of the run kept
+  double step_s = 0.0;                 ///< its integration substep [s] (Ts / substeps)
+  int runs = 0;                        ///< cycles integrated (1 + refinements)
+  std::int64_t substeps_total = 0;     ///< substeps over all runs (the cost)
+  std::int64_t stressed_periods = 0;   ///< periods of the first run whose error estimate exceeded tol
+  double refinement_change = 0.0;      ///< largest relative change of a metric between the last two runs
+                                       ///< (0 after one run): an estimate of the error left
+  bool converged = true;               ///< false when max_substeps ended the refinement above `check`
 
   // Settings used, copied for reporting.
   PlantParams plant;

@@ -24,8 +24,9 @@ void Stage2Options::validate() const {
 
 const std::vector<std::string>& stage2_metric_names() {
   static const std::vector<std::string> names{
-      "rms_error_m",  "max_error_m", "rms_u_V",   "max_abs_u_V", "max_flow_chamber1_m3s", "max_flow_chamber2_m3s",
-      "p1_min_Pa",    "p1_max_Pa",   "p2_min_Pa", "p2_max_Pa"};
+      "rms_error_m", "max_error_m", "rms_u_V",   "max_abs_u_V", "max_flow_chamber1_m3s", "max_flow_chamber2_m3s",
+      "p1_min_Pa",   "p1_max_Pa",   "p2_min_Pa", "p2_max_Pa",   "survived_s",            "substeps_per_period",
+      "integration_runs", "refinement_change"};
   return names;
 }
 
@@ -41,6 +42,7 @@ Stage2Model::Stage2Model(Stage2Options options, std::shared_ptr<const traj::Traj
     info_.upper = {2000.0, 50000.0, 3000.0};
   }
   info_.variable_names = {"Kp_1s", "Kd_Nsm", "lambda_1s"};
+  info_.n_ineq = 1;  // stability: 1 - t_fail / T <= 0
   info_.metric_names = stage2_metric_names();
   // N = T / Ts, rounded as servo::simulate rounds it (nearest integer within 1e-6, else truncated).
   const double periods = reference_->duration_s() / options_.servo.controller.Ts;
@@ -61,15 +63,23 @@ servo::SimResult Stage2Model::simulate(std::span<const double> x, bool record_se
 
 void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {
   const servo::SimResult r = simulate(x, false);
-  out.metrics = {r.rms_error_m,  r.max_error_m, r.rms_u_V,   r.max_abs_u_V, r.max_flow_chamber1_m3s,
-                 r.max_flow_chamber2_m3s, r.p1_min_Pa, r.p1_max_Pa, r.p2_min_Pa, r.p2_max_Pa};
-  if (r.failed) {
+  const double T = r.duration_s;
+  const double survived = r.failed ? r.failure_time_s.value_or(0.0) : T;
+  out.metrics = {r.rms_error_m, r.max_error_m, r.rms_u_V,   r.max_abs_u_V, r.max_flow_chamber1_m3s,
+                 r.max_flow_chamber2_m3s, r.p1_min_Pa, r.p1_max_Pa, r.p2_min_Pa, r.p2_max_Pa, survived,
+                 static_cast<double>(r.substeps), static_cast<double>(r.runs), r.refinement_change};
+  if (r.failed && !r.diverged) {  // invalid settings: nothing was simulated
     out.failed = true;
     out.failure_reason = r.failure_reason;
     out.f = std::numeric_limits<double>::quiet_NaN();
     return;
   }
   out.f = r.rms_error_m;
+  out.c.assign(1, T > 0.0 ? 1.0 - survived / T : 0.0);
+  if (r.diverged) {
+    out.diverged = true;
+    out.failure_reason = r.failure_reason;
+  }
 }
 
 void Stage2Model::residuals(std::span<const double> x, std::span<double> r) const {

@@ -4,9 +4,14 @@
 //   variables  (Kp [1/s], Kd [N s/m], lambda [1/s]); bounds "paper" Kp in [15, 250], Kd in [500, 4100],
 //              lambda in [30, 350], or "wide" (SPEC section 8) [1, 2000] x [100, 50000] x [1, 3000]
 //   f          RMS tracking error over one cycle on the controller samples (paper eq. 23) [m]
-//   metrics    max |e|, RMS u, peak |u|, peak chamber flows, pressure ranges (stage2_metric_names())
+//   c[0]       stability: 1 - t_fail / T, 0 for a run that completes the cycle (inequality <= 0), so
+//              that every constraint-aware solver ranks diverging gains by how long they survive
+//   metrics    max |e|, RMS u, peak |u|, peak chamber flows, pressure ranges, integration work
+//              (stage2_metric_names())
 //   residuals  r_k = e(t_k) / sqrt(N + 1), k = 0..N, so that sum r_k^2 = f^2 (least-squares form)
-// A simulation that diverges or leaves the physical range is a failed evaluation (data, not a crash).
+// A simulation that diverges or leaves the physical range is data, not a crash and not a failed
+// evaluation: f is the RMS error over the samples it reached, c[0] > 0, and Evaluation::diverged is
+// set (the handle counts it). Only settings that cannot be simulated at all fail the evaluation.
 
 #include <memory>
 #include <span>

@@ -2,6 +2,7 @@ add_executable(servo_tests
   plant_test.cpp
   controller_test.cpp
   simulate_test.cpp
+  accuracy_test.cpp
   report_config_test.cpp
 )
 target_link_libraries(servo_tests PRIVATE tunebench_servo GTest::gtest_main)

@@ -39,7 +39,7 @@ TEST(Controller, ZeroErrorAtRestGivesZeroCommand) {
   const auto o = tb::servo::control_law(c, Gains::empirical(), in);
   EXPECT_EQ(o.N, 0.0);
   EXPECT_EQ(o.u_V, 0.0);
-  EXPECT_EQ(o.branch, ValveBranch::extend);  // N = 0 takes the u >= 0 branch
+  EXPECT_EQ(o.branch(), ValveBranch::extend);  // N = 0 takes the u >= 0 branch
   EXPECT_DOUBLE_EQ(o.g1, std::sqrt(5e6 - 2.55e6));
   EXPECT_DOUBLE_EQ(o.g2, std::sqrt(2.55e6 - 1e5));
 }
@@ -59,7 +59,7 @@ TEST(Controller, BranchFollowsSignOfN) {
     (extend ? seen_extend : seen_retract)++;
     const double u = expected_u(c, g, in, extend, nullptr);
     EXPECT_NEAR(o.N, N, 1e-9 * std::fabs(N));
-    EXPECT_EQ(o.branch, extend ? ValveBranch::extend : ValveBranch::retract);
+    EXPECT_EQ(o.branch(), extend ? ValveBranch::extend : ValveBranch::retract);
     EXPECT_NEAR(o.u_V, u, 1e-12 + 1e-9 * std::fabs(u));
     EXPECT_EQ(std::signbit(o.u_V), std::signbit(o.N));  // D > 0 on both branches
     EXPECT_GT(o.D, 0.0);
@@ -85,7 +85,7 @@ TEST(Controller, SquareRootFloorAndClamp) {
   const ControlInput in{0.09, 0.0, 5e6, 1e5, 0.0, {0.1, 0.0, 0.0, 0.0}};
   const auto o = tb::servo::control_law(c, g, in);
   EXPECT_GT(o.N, 0.0);
-  EXPECT_EQ(o.branch, ValveBranch::extend);
+  EXPECT_EQ(o.branch(), ValveBranch::extend);
   EXPECT_DOUBLE_EQ(o.g1, std::sqrt(1e3));
   EXPECT_DOUBLE_EQ(o.g2, std::sqrt(1e3));
   EXPECT_GT(o.D, 0.0);
@@ -112,6 +112,57 @@ TEST(Controller, ImposesTheForceDynamicsOfEq10) {
       EXPECT_NEAR(dFH, target, 1e-8 * (std::fabs(target) + 1e3));
     }
   }
+}
+
+// Non-zero position, velocity and acceleration errors, every intermediate of SPEC section 2 by hand:
+//   gains Kp = 100 1/s, Kd = 2000 N s/m, lambda = 50 1/s; nominal M = 10 kg, B = 500 N s/m
+//   reference q = 0.1 m, v = 0.01 m/s, a = 0.2 m/s^2, j = -3 m/s^3; measured y = 0.1004 m, v = 0.013 m/s,
+//   a_hat = 0.5 m/s^2, so e = 4e-4 m, de = 3e-3 m/s, dde = 0.3 m/s^2
+//   v_r = 0.01 - 50 * 4e-4 = -0.01        a_r = 0.2 - 50 * 3e-3 = 0.05       j_r = -3 - 50 * 0.3 = -18
+//   z = 3e-3 + 50 * 4e-4 = 0.023           dz = 0.3 + 50 * 3e-3 = 0.45
+//   F_Hd  = 10 * 0.05 + 500 * (-0.01) - 2000 * 0.023 = 0.5 - 5 - 46 = -50.5 N
+//   dF_Hd = 10 * (-18) + 500 * 0.05 - 2000 * 0.45 = -180 + 25 - 900 = -1055 N/s
+//   F_H = A (p1 - p2) = 4.908738521234052e-4 m^2 * 1e6 Pa = 490.8738521234052 N (A = pi/4 0.025^2)
+TEST(Controller, NonZeroErrorsGiveTheHandComputedForces) {
+  const ControllerParams c;
+  const Gains g{100.0, 2000.0, 50.0};
+  const ControlInput in{0.1004, 0.013, 3.0e6, 2.0e6, 0.5, {0.1, 0.01, 0.2, -3.0}};
+  const auto o = tb::servo::control_law(c, g, in);
+  EXPECT_NEAR(o.e_m, 4e-4, 1e-15);
+  EXPECT_NEAR(o.de_ms, 3e-3, 1e-15);
+  EXPECT_NEAR(o.dde_ms2, 0.3, 1e-14);
+  EXPECT_NEAR(o.z_ms, 0.023, 1e-14);
+  EXPECT_NEAR(o.F_Hd_N, -50.5, 1e-10);
+  EXPECT_NEAR(o.dF_Hd_Ns, -1055.0, 1e-9);
+  EXPECT_NEAR(o.F_H_N, 490.8738521234052, 1e-9);
+  // N = dF_Hd - Kp (F_H - F_Hd) + (A1^2 f1 + A2^2 f2) v: the first two terms by hand, the last from the
+  // volumes V1 = V10 + A y, V2 = V20 + A (L - y).
+  const double A = 4.908738521234052e-4;
+  const double f1 = 1e9 / (3e-5 + A * 0.1004), f2 = 1e9 / (3e-5 + A * (0.2 - 0.1004));
+  const double N = -1055.0 - 100.0 * (490.8738521234052 + 50.5) + (A * A * f1 + A * A * f2) * 0.013;
+  EXPECT_NEAR(o.N, N, 1e-9 * std::fabs(N));
+  // The velocity term (about +7.9e4 N/s) outweighs the force error (-5.4e4 N/s): N > 0, so the extend
+  // branch: g1 = sqrt(ps - p1), g2 = sqrt(p2 - p0).
+  EXPECT_GT(o.N, 0.0);
+  EXPECT_EQ(o.branch(), ValveBranch::extend);
+  const double D = A * f1 * 1.886e-8 * std::sqrt(5e6 - 3.0e6) + A * f2 * 1.886e-8 * std::sqrt(2.0e6 - 1e5);
+  EXPECT_NEAR(o.D, D, 1e-12 * D);
+  EXPECT_NEAR(o.u_V, N / D, 1e-12 * std::fabs(N / D));
+}
+
+// The sampled controller feeds the backward difference of the measured velocity into the law: the
+// same numbers as above, reached through two samples 1 ms apart (0.0125 m/s -> 0.013 m/s: a_hat = 0.5).
+TEST(Controller, CascadeControllerUsesTheBackwardDifferenceOfTheSampledVelocity) {
+  const ControllerParams c;
+  const Gains g{100.0, 2000.0, 50.0};
+  tb::servo::CascadeController ctl(c, g);
+  const tb::traj::RefSample ref{0.1, 0.01, 0.2, -3.0};
+  const auto first = ctl.update(0.1004, 0.0125, 3.0e6, 2.0e6, ref);
+  EXPECT_EQ(first.dde_ms2, 0.0);  // k = 0: a_hat = a_d
+  const auto o = ctl.update(0.1004, 0.013, 3.0e6, 2.0e6, ref);
+  EXPECT_NEAR(o.dde_ms2, 0.3, 1e-9);
+  EXPECT_NEAR(o.F_Hd_N, -50.5, 1e-10);
+  EXPECT_NEAR(o.dF_Hd_Ns, -1055.0, 1e-6);
 }
 
 TEST(Controller, BackwardDifferenceAcceleration) {

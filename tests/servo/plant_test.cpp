@@ -227,17 +227,17 @@ TEST(Plant, StructuredStageSolveMatchesDenseSolve) {
     const tb::servo::detail::Kernel k(p);
     for (int trial = 0; trial < 20; ++trial) {
       const double g = 0.57282 * 1e-3 * (0.1 + U(rng));
-      tb::servo::detail::X x{0.02 + 0.16 * U(rng), (U(rng) - 0.5) * (trial % 2 ? 0.004 : 0.2), 0.5e6 + 4e6 * U(rng),
+      tb::servo::detail::X<double> x{0.02 + 0.16 * U(rng), (U(rng) - 0.5) * (trial % 2 ? 0.004 : 0.2), 0.5e6 + 4e6 * U(rng),
                              0.5e6 + 4e6 * U(rng), k.ideal ? 1.5 : (U(rng) - 0.5) * 4.0};
       const double s = k.ideal ? x.xv : 1.0;
-      tb::servo::detail::X d;
-      tb::servo::detail::Aux a;
+      tb::servo::detail::X<double> d;
+      tb::servo::detail::Aux<double> a;
       k.eval(x, s, d, a);
-      const tb::servo::detail::WSolve W(k, x, d, a, g, 1.0 / (1.0 + g * k.inv_tau));
+      const tb::servo::detail::WSolve<double> W(k, x, d, a, g, 1.0 / (1.0 + g * k.inv_tau));
       // With an ideal valve xv is not a state: its rate and stage increments are zero.
       const double vx = k.ideal ? 0.0 : 1.0;
-      const tb::servo::detail::X F{U(rng), U(rng), 1e6 * U(rng), -1e6 * U(rng), vx * U(rng)};
-      const tb::servo::detail::X R{U(rng), -U(rng), 1e5 * U(rng), 1e5 * U(rng), -vx * U(rng)};
+      const tb::servo::detail::X<double> F{U(rng), U(rng), 1e6 * U(rng), -1e6 * U(rng), vx * U(rng)};
+      const tb::servo::detail::X<double> R{U(rng), -U(rng), 1e5 * U(rng), 1e5 * U(rng), -vx * U(rng)};
       const auto K = W.solve(F, R);
       const auto K0 = W.solve(F);
       const PlantState xs{x.y, x.v, x.p1, x.p2, x.xv};

@@ -26,9 +26,11 @@ SimOptions reference_options(double h) {
   return o;
 }
 
+// Fixed substeps (error control off), for the convergence-order tests.
 SimOptions fast_options(const char* scheme = "ros4", double max_step = 1e-3) {
   SimOptions o;
   o.scheme = scheme;
+  o.tol = 0.0;
   o.max_step_s = max_step;
   o.record_series = true;
   return o;
@@ -67,29 +69,7 @@ TEST_F(ServoAccuracy, ReferenceIsConverged) {
   }
 }
 
-TEST_F(ServoAccuracy, DefaultSchemeAgreesWithin0p1Percent) {
-  const tb::traj::Poly7Trajectory poly7;
-  for (int i = 0; i < 2; ++i) {
-    const SimResult r = tb::servo::simulate({}, {}, gains(i), poly7, {});
-    ASSERT_FALSE(r.failed) << r.failure_reason;
-    EXPECT_EQ(r.substeps, 1);
-    EXPECT_LT(rel(r.max_error_m, ref(i).max_error_m), 1e-3) << "gain set " << i;
-    EXPECT_LT(rel(r.rms_error_m, ref(i).rms_error_m), 1e-3) << "gain set " << i;
-    // Measured margin: about 3e-5 for both gain sets.
-    EXPECT_LT(rel(r.max_error_m, ref(i).max_error_m), 1e-4) << "gain set " << i;
-    EXPECT_LT(rel(r.rms_u_V, ref(i).rms_u_V), 1e-4);
-    EXPECT_LT(rel(r.max_flow_chamber1_m3s, ref(i).max_flow_chamber1_m3s), 1e-4);
-  }
-}
-
-TEST_F(ServoAccuracy, Ros3AgreesWithin0p1Percent) {
-  const tb::traj::Poly7Trajectory poly7;
-  for (int i = 0; i < 2; ++i) {
-    const SimResult r = tb::servo::simulate({}, {}, gains(i), poly7, fast_options("ros3"));
-    EXPECT_LT(rel(r.max_error_m, ref(i).max_error_m), 1e-3) << "gain set " << i;
-    EXPECT_LT(rel(r.rms_error_m, ref(i).rms_error_m), 1e-3) << "gain set " << i;
-  }
-}
+// The default's accuracy over the paper box, the wide box and plant variations: accuracy_test.cpp.
 
 // The sampled position converges to the reference solution as the step shrinks: pre-asymptotically at
 // 1 ms (order about 2.5 from the friction and valve kinks), then with ROS4's fourth order.
@@ -179,6 +159,28 @@ TEST(ServoSimulation, IdealPlantErrorVanishesWithTs) {
     EXPECT_LT(b.max_error_m, 1e-6);
     EXPECT_GT(a.max_error_m / b.max_error_m, 5.0);
     EXPECT_LT(a.max_error_m / b.max_error_m, 20.0);
+  }
+}
+
+// The error the Coulomb friction leaves (SPEC section 2: the controller does not know Fc). With an ideal
+// valve and an exact model the force loop imposes F_H = F_Hd (paper eq. 10), and the mechanical loop
+// then obeys M dz/dt + (B + Kd) z = -Fc sign(v) with z = de + lambda e (eq. 3 and the plant). At mid-
+// motion z and e are quasi-steady (time constants M/(B+Kd) = 2 ms and 1/lambda = 7 ms against a 2 s
+// stroke), so e = -sign(v) Fc / ((B + Kd) lambda): 1.733e-4 m for the empirical gains. This pins the
+// law's Kd, lambda and B terms and their signs against physics, not against the code.
+TEST(ServoSimulation, FrictionLeavesTheAnalyticTrackingError) {
+  PlantParams p;
+  p.tau_v = 0.0;
+  const ControllerParams c = ControllerParams::matching(p);
+  const tb::traj::Poly7Trajectory poly7;  // peak speed at t = 1 s (extending) and t = 5 s (retracting)
+  SimOptions o;
+  o.record_series = true;
+  for (const Gains& g : {Gains{200, 5000, 150}, Gains{200, 2500, 150}, Gains{200, 5000, 75}, Gains{100, 1000, 300}}) {
+    const SimResult r = tb::servo::simulate(p, c, g, poly7, o);
+    ASSERT_FALSE(r.failed) << r.failure_reason;
+    const double e_friction = p.Fc / ((p.B + g.Kd_Nsm) * g.lambda_1s);
+    EXPECT_NEAR(r.series.e_m[1000], -e_friction, 0.01 * e_friction) << "Kd " << g.Kd_Nsm << ", lambda " << g.lambda_1s;
+    EXPECT_NEAR(r.series.e_m[5000], e_friction, 0.01 * e_friction) << "Kd " << g.Kd_Nsm << ", lambda " << g.lambda_1s;
   }
 }
 

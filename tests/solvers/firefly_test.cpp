@@ -46,6 +46,19 @@ TEST(Firefly, PaperPresetEvaluationCountMatchesTheAlgorithm) {
   EXPECT_LE(r.evaluations, 15 + 15 * 14 + 1);
 }
 
+TEST(Firefly, SequentialSweepMovesEachFireflyTowardEveryBrighterOne) {
+  // Paper Fig. 3: for each i, for each j brighter than i, move i toward j and re-evaluate it. With
+  // alpha0 = 0 and beta0 = 0 a move leaves the firefly where it is, so the values keep the initial
+  // ranking (distinct random points on the sphere): after the sort, firefly i has exactly i brighter
+  // ones, and one sweep of n fireflies makes 0 + 1 + ... + (n - 1) = n (n - 1) / 2 moves.
+  for (int n : {4, 7}) {
+    const std::string solver = "firefly:population=" + std::to_string(n) +
+                               ",alpha0=0,beta0=0,beta_min=0,best_step=false,max_generations=1";
+    const auto r = tb::test::run("sphere:dim=3", solver, 5);
+    EXPECT_EQ(r.evaluations, n + n * (n - 1) / 2) << "population " << n;
+  }
+}
+
 TEST(Firefly, SameSeedIsBitwiseIdenticalAnotherSeedDiffers) {
   for (const char* variant : {"sequential", "synchronous"}) {
     const std::string solver = std::string("firefly:variant=") + variant + ",max_generations=20";

@@ -53,15 +53,30 @@ TEST(Stage2, BoundsFollowTheSpec) {
   EXPECT_EQ(wide.upper, (std::vector<double>{2000, 50000, 3000}));
 }
 
-TEST(Stage2, UnstableGainsAreAFailedEvaluationNotACrash) {
+TEST(Stage2, DivergingGainsAreRankedByHowLongTheySurvive) {
   // The highest gains of the wide box are far beyond what the 1 kHz digital loop with valve lag can hold.
   const tb::AnyModel m = make("servo.stage2:trajectory=poly7,bounds=wide");
   tb::Problem p(m);
-  const std::vector<double> x{2000, 50000, 3000};
-  const auto& rec = p.evaluate(x);
-  EXPECT_TRUE(rec.eval.failed);
-  EXPECT_FALSE(rec.eval.failure_reason.empty());
-  EXPECT_EQ(p.failed_evaluations(), 1);
+  const std::vector<double> fast{2000, 50000, 3000}, slow{2000, 5000, 150}, fine{200, 4000, 150};
+  const tb::EvalRecord a = p.evaluate(fast);
+  EXPECT_FALSE(a.eval.failed);  // data, not a failed evaluation
+  EXPECT_TRUE(a.eval.diverged);
+  EXPECT_FALSE(a.eval.failure_reason.empty());
+  const double t_a = a.eval.metrics[10];  // survived_s
+  EXPECT_GT(t_a, 0.0);
+  EXPECT_LT(t_a, 6.0);
+  EXPECT_DOUBLE_EQ(a.eval.c[0], 1.0 - t_a / 6.0);  // the stability constraint of SPEC section 5
+  EXPECT_FALSE(a.feasible);
+  const tb::EvalRecord b = p.evaluate(slow);
+  ASSERT_TRUE(b.eval.diverged);
+  ASSERT_GT(b.eval.metrics[10], t_a);  // these gains hold the loop longer ...
+  EXPECT_TRUE(tb::better(b, a));       // ... so every feasibility-first solver prefers them
+  const tb::EvalRecord c = p.evaluate(fine);
+  EXPECT_FALSE(c.eval.diverged);
+  EXPECT_EQ(c.eval.c[0], 0.0);
+  EXPECT_TRUE(c.feasible);
+  EXPECT_EQ(p.diverged_evaluations(), 2);
+  EXPECT_EQ(p.failed_evaluations(), 0);
 }
 
 TEST(Stage2, PlantOverridesReachTheSimulation) {

@@ -1,0 +1,59 @@
+#pragma once
+// The scalar types the servo simulation is written for, and the few operations whose meaning differs
+// between them. The plant, controller, integrator and metrics are templates on a scalar type T:
+//   double        the plain simulation;
+//   ceres::Jet    forward-mode derivatives with respect to the gains (problems/servo/scalar_jet.hpp);
+//   a SIMD pack   several simulations in the lanes of one register (a later header).
+// Arithmetic, sqrt, tanh and abs are found by argument-dependent lookup (std:: for double). Branches
+// of the model (valve side, saturation, max(., 0)) go through select(), so that each type can take
+// both sides where it must. Decisions that are not part of the model (step sizes, failure checks) use
+// value_of(): the value part of a Jet, the largest lane of a pack.
+//
+// What a Jet's derivative is at the model's kinks is decided here and in ScalarTraits<Jet>; see
+// docs/servo-model.md, section "Derivatives".
+
+#include <cmath>
+
+namespace tb::servo {
+
+template <class T>
+struct ScalarTraits;
+
+/// double: the plain simulation.
+template <>
+struct ScalarTraits<double> {
+  using Mask = bool;
+  static double select(bool c, double a, double b) { return c ? a : b; }
+  /// The value that drives decisions (step size, failure checks).
+  static double value(double x) { return x; }
+  /// sqrt of a non-negative orifice argument [sqrt(Pa)].
+  static double orifice_sqrt(double x) { return std::sqrt(x); }
+  /// tanh; exactly +-1 in double precision for |x| > 19.07, so the call is skipped there.
+  static double tanh(double x) { return std::fabs(x) < 20.0 ? std::tanh(x) : std::copysign(1.0, x); }
+  static double abs(double x) { return std::fabs(x); }
+};
+
+template <class T, class M>
+inline T select(const M& c, const T& a, const T& b) {
+  return ScalarTraits<T>::select(c, a, b);
+}
+template <class T>
+inline double value_of(const T& x) {
+  return ScalarTraits<T>::value(x);
+}
+/// max(x, 0); at x <= 0 the result is the constant 0 (zero derivative).
+template <class T>
+inline T max0(const T& x) {
+  return select(x > 0.0, x, T(0.0));
+}
+/// clamp(x, lo, hi); saturated values are constants (zero derivative), x == lo or hi passes x.
+template <class T>
+inline T clamp(const T& x, double lo, double hi) {
+  return select(x < lo, T(lo), select(x > hi, T(hi), x));
+}
+template <class T>
+inline T abs_of(const T& x) {
+  return ScalarTraits<T>::abs(x);
+}
+
+}  // namespace tb::servo
