@@ -36,7 +36,10 @@ int main(int argc, char** argv) {
   simulate->add_option("--trajectory", sim_args.trajectory, "poly7 | tch | stage-1 result .json | trajectory .csv")
       ->capture_default_str();
   simulate->add_option("--gains", sim_args.gains, "KP,KD,LAMBDA [1/s, N s/m, 1/s]")->capture_default_str();
-  simulate->add_option("--set", sim_args.settings, "NAME=VALUE for plant.*, controller.*, sim.* (repeatable)");
+  simulate->add_option("--set", sim_args.settings,
+                       "NAME=VALUE (repeatable, applied in order): plant.X changes the simulated plant only (the "
+                       "controller keeps its nominal model: a mismatch study), controller.X the controller's model "
+                       "only, rig.X both at once; sim.* the integration (scheme, tol, check, max_step, max_substeps)");
   simulate->add_option("--config", sim_args.config_file, "TOML file with [plant], [controller], [sim] tables");
   simulate->add_flag("--json", sim_args.json, "print one JSON object");
   simulate->add_option("--csv", sim_args.csv_path, "write one row per controller sample to this file");

@@ -99,6 +99,19 @@ void OptionBinder::add(std::string key, double& ref, std::string doc, Range rang
                       [&ref] { return format_real(ref); }});
 }
 
+void OptionBinder::add_shared(std::string key, std::vector<double*> refs, std::string doc, Range range) {
+  const std::string ctx = context_;
+  Entry e{key, "real " + range_text(range), std::move(doc), false,
+          [refs, ctx, key, range](std::string_view text) {
+            const double v = parse_real(ctx, key, text);
+            check_range(ctx, key, text, v, range);
+            for (double* r : refs) *r = v;
+          },
+          [refs] { return format_real(*refs.front()); }};
+  e.is_alias = true;
+  entries_.push_back(std::move(e));
+}
+
 void OptionBinder::add(std::string key, int& ref, std::string doc, Range range) {
   const std::string ctx = context_;
   entries_.push_back({key, "integer " + range_text(range), std::move(doc), false,
@@ -217,7 +230,7 @@ std::vector<OptionDoc> OptionBinder::describe() const {
 std::string OptionBinder::canonical() const {
   std::string out;
   for (const auto& e : entries_) {
-    if (e.is_preset) continue;  // presets only change other keys, which are listed themselves
+    if (e.is_preset || e.is_alias) continue;  // they only change other keys, which are listed themselves
     if (!out.empty()) out += ',';
     out += e.key + "=" + e.get();
   }

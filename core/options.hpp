@@ -61,6 +61,10 @@ class OptionBinder {
   void add(std::string key, std::string& ref, std::string doc);
   /// A string restricted to a set of choices.
   void add_choice(std::string key, std::string& ref, std::vector<std::string> choices, std::string doc);
+  /// A key that sets several real fields at once (e.g. rig.M sets plant.M and controller.M). It is not
+  /// part of canonical(): the fields it sets are listed under their own keys. Keys apply in the order
+  /// given, so a later plant.M overrides an earlier rig.M.
+  void add_shared(std::string key, std::vector<double*> refs, std::string doc, Range range = {});
   /// A key that, when set, runs an action before all other keys are applied (e.g. preset=paper).
   void add_preset(std::string key, std::vector<std::string> choices, std::function<void(const std::string&)> apply,
                   std::string doc);
@@ -84,6 +88,7 @@ class OptionBinder {
     bool is_preset = false;
     std::function<void(std::string_view)> set;
     std::function<std::string()> get;
+    bool is_alias = false;  ///< sets other keys' fields (add_shared); left out of canonical()
   };
   const Entry* find(std::string_view key) const;
   std::string valid_keys() const;

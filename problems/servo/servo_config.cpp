@@ -1,6 +1,7 @@
 #include "problems/servo/servo_config.hpp"
 
 #include <charconv>
+#include <limits>
 
 #include <toml++/toml.h>
 
@@ -11,6 +12,32 @@ namespace tb::servo {
 void ServoConfig::bind(tb::OptionBinder& b) {
   plant.bind(b, "plant.");
   controller.bind(b, "controller.");
+  // rig.X: the real rig and the controller's model at once (the parameters both have).
+  // The tighter of the two structs' ranges: > 0 everywhere except p0 and B (>= 0).
+  const tb::Range positive{.min = std::numeric_limits<double>::min()}, nonneg{.min = 0.0};
+  const struct {
+    const char* key;
+    double* plant;
+    double* controller;
+    const char* doc;
+    tb::Range range;
+  } shared[] = {{"A1", &plant.A1, &controller.A1, "piston area, chamber 1 [m^2]", positive},
+                {"A2", &plant.A2, &controller.A2, "piston area, chamber 2 [m^2]", positive},
+                {"L", &plant.L, &controller.L, "stroke [m]", positive},
+                {"V10", &plant.V10, &controller.V10, "dead volume, chamber 1 [m^3]", positive},
+                {"V20", &plant.V20, &controller.V20, "dead volume, chamber 2 [m^3]", positive},
+                {"beta", &plant.beta, &controller.beta, "bulk modulus [Pa]", positive},
+                {"ps", &plant.ps, &controller.ps, "supply pressure [Pa]", positive},
+                {"p0", &plant.p0, &controller.p0, "return pressure [Pa]", nonneg},
+                {"Kv1", &plant.Kv1, &controller.Kv1, "valve flow gain, chamber 1 [m^3/(s V sqrt(Pa))]", positive},
+                {"Kv2", &plant.Kv2, &controller.Kv2, "valve flow gain, chamber 2 [m^3/(s V sqrt(Pa))]", positive},
+                {"u_max", &plant.u_max, &controller.u_max, "valve command limit [V]", positive},
+                {"M", &plant.M, &controller.M, "moving mass [kg]", positive},
+                {"B", &plant.B, &controller.B, "viscous friction [N s/m]", nonneg}};
+  for (const auto& s : shared) {
+    b.add_shared(std::string("rig.") + s.key, {s.plant, s.controller},
+                 std::string(s.doc) + "; sets plant." + s.key + " and controller." + s.key, s.range);
+  }
 }
 
 std::string ServoConfig::validate() const {

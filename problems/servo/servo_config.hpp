@@ -8,7 +8,8 @@
 // (so `--set plant.M=12` simulates a 12 kg plant controlled by a controller that assumes 10 kg: a
 // robustness study). To change the model the controller assumes, set the controller key too (or use
 // ControllerParams::matching(plant) in code). Fc, vs and tau_v exist only in the plant: the controller
-// has no friction or valve-lag model.
+// has no friction or valve-lag model. `rig.X` (e.g. --set rig.M=12) sets plant.X and controller.X at
+// once: a different rig that the controller is told about.
 
 #include <filesystem>
 #include <string>
@@ -28,8 +29,10 @@ struct ServoConfig {
   PlantParams plant;
   ControllerParams controller;
 
-  /// Keys "plant.<symbol>" (A1, A2, L, V10, V20, beta, ps, p0, Kv1, Kv2, u_max, tau_v, M, B, Fc, vs) and
-  /// "controller.<symbol>" (A1, A2, L, V10, V20, beta, ps, p0, Kv1, Kv2, u_max, M, B, Ts, sqrt_floor).
+  /// Keys "plant.<symbol>" (A1, A2, L, V10, V20, beta, ps, p0, Kv1, Kv2, u_max, tau_v, M, B, Fc, vs),
+  /// "controller.<symbol>" (A1, A2, L, V10, V20, beta, ps, p0, Kv1, Kv2, u_max, M, B, Ts, sqrt_floor) and
+  /// "rig.<symbol>" for the 13 symbols both have, which sets the plant and the controller's model at
+  /// once (keys apply in the order given).
   void bind(tb::OptionBinder& b);
 
   /// Cross-field checks of both parts; empty when usable.

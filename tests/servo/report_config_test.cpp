@@ -132,6 +132,22 @@ TEST(ServoConfig, SetKeysAreSeparateForPlantAndController) {
   EXPECT_THROW(b.set("controller.Ts", "0"), tb::InputError);
 }
 
+TEST(ServoConfig, RigKeysSetThePlantAndTheControllersModelInOrder) {
+  ServoConfig cfg;
+  tb::OptionBinder b("servo");
+  cfg.bind(b);
+  b.apply({{"rig.M", "12"}, {"rig.beta", "7e8"}, {"plant.beta", "8e8"}});
+  EXPECT_EQ(cfg.plant.M, 12.0);
+  EXPECT_EQ(cfg.controller.M, 12.0);
+  EXPECT_EQ(cfg.controller.beta, 7e8);
+  EXPECT_EQ(cfg.plant.beta, 8e8);  // applied after rig.beta
+  EXPECT_THROW(b.set("rig.Fc", "1"), tb::InputError);  // the controller has no friction model
+  EXPECT_THROW(b.set("rig.M", "-1"), tb::InputError);  // through the controller's own range check
+  // rig.* keys are not part of the canonical spec: the keys they set are.
+  EXPECT_EQ(b.canonical().find("rig."), std::string::npos);
+  EXPECT_NE(b.canonical().find("controller.M=12"), std::string::npos);
+}
+
 class TempFile {
  public:
   explicit TempFile(const std::string& text) {
