@@ -1,6 +1,11 @@
-// Wall time of one simulated 6 s cycle of the servo-positioner (poly7 reference, rig P1 plant, default
-// integration settings: one ROS4 step per 1 ms controller period). The target is <= 1 ms per
-// cycle on one core; on a shared machine read the CPU column (wall time includes preemption). Run:
+// Wall time of one simulated 6 s cycle of the servo-positioner (poly7 reference, rig P1 plant), as stage
+// 2 runs it: the reference is sampled at the controller's instants once per problem, not per
+// simulation (BM_Cycle_Poly7_Empirical_SamplingIncluded measures it included). The
+// default settings are error-controlled (docs/servo-model.md, section 4): in the paper's gain box one
+// ROS4 substep per 1 ms period and one run; in the wide box the runs are checked against finer ones
+// where the error estimate asks for it. On a shared machine read the CPU column (wall time includes
+// preemption). Counters: substeps_per_period of the run kept, runs, and total_substeps_per_period (the
+// cost: all runs' substeps divided by the 6000 periods). Run:
 //   build/bench/benchmarks/servo_benchmark --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
@@ -17,27 +22,46 @@ using tb::servo::SimOptions;
 void run_cycle(benchmark::State& state, const Gains& gains, const SimOptions& opt) {
   const PlantParams plant;
   const ControllerParams ctrl;
-  const tb::traj::Poly7Trajectory ref;
-  double sim_seconds = 0.0;
+  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ctrl.Ts);
+  tb::servo::SimResult r;
   for (auto _ : state) {
-    auto r = tb::servo::simulate(plant, ctrl, gains, ref, opt);
+    r = tb::servo::simulate(plant, ctrl, gains, ref, opt);
     benchmark::DoNotOptimize(r.rms_error_m);
-    if (r.failed) state.SkipWithError(r.failure_reason.c_str());
-    sim_seconds += r.sim_seconds;
   }
-  state.counters["samples"] = 6001;
-  state.counters["sim_us_per_cycle"] =
-      benchmark::Counter(sim_seconds * 1e6 / static_cast<double>(state.iterations()));
+  if (r.failed) state.SkipWithError(r.failure_reason.c_str());
+  state.counters["substeps_per_period"] = r.substeps;
+  state.counters["runs"] = r.runs;
+  state.counters["total_substeps_per_period"] = static_cast<double>(r.substeps_total) / 6000.0;
 }
 
+SimOptions with(const char* scheme, double tol, double max_step_s = 1e-3) {
+  SimOptions o;
+  o.scheme = scheme;
+  o.tol = tol;
+  o.max_step_s = max_step_s;
+  return o;
+}
+
+// Paper box, default settings (the reference figure: 0.77 ms per cycle before error control).
 void BM_Cycle_Poly7_Empirical(benchmark::State& state) { run_cycle(state, Gains::empirical(), {}); }
 void BM_Cycle_Poly7_Optimized(benchmark::State& state) { run_cycle(state, Gains::optimized(), {}); }
+// The same with error control off: one ROS4 step per period, what the default costs without its estimate.
+void BM_Cycle_Poly7_Empirical_FixedROS4(benchmark::State& state) {
+  run_cycle(state, Gains::empirical(), with("ros4", 0.0));
+}
+// ROS3 with error control: its estimate asks for finer runs even in the paper box.
+void BM_Cycle_Poly7_Empirical_ROS3(benchmark::State& state) { run_cycle(state, Gains::empirical(), with("ros3", 1e-4)); }
+void BM_Cycle_Poly7_Empirical_FixedROS3(benchmark::State& state) {
+  run_cycle(state, Gains::empirical(), with("ros3", 0.0));
+}
 
-// The faster third-order option (integration error about 1.5e-4 relative instead of 3e-5).
-void BM_Cycle_Poly7_Empirical_ROS3(benchmark::State& state) {
-  SimOptions o;
-  o.scheme = "ros3";
-  run_cycle(state, Gains::empirical(), o);
+// Sampling the reference included (what one `tunebench simulate` pays).
+void BM_Cycle_Poly7_Empirical_SamplingIncluded(benchmark::State& state) {
+  const tb::traj::Poly7Trajectory ref;
+  for (auto _ : state) {
+    auto r = tb::servo::simulate({}, {}, Gains::empirical(), ref, {});
+    benchmark::DoNotOptimize(r.rms_error_m);
+  }
 }
 
 // With the per-sample series recorded (what --csv needs); includes allocating 11 x 6001 doubles.
@@ -47,20 +71,32 @@ void BM_Cycle_Poly7_Empirical_Recorded(benchmark::State& state) {
   run_cycle(state, Gains::empirical(), o);
 }
 
-// The same cycle with the explicit RK4 reference at 1e-5 s (the "for scale" figure).
+// Wide box (SPEC section 8), default settings: gain sets where one step per period is wrong.
+void BM_Cycle_Poly7_Wide_FireflyExploit(benchmark::State& state) { run_cycle(state, {45.56, 5858.2, 635.24}, {}); }
+void BM_Cycle_Poly7_Wide_StickSlip(benchmark::State& state) {
+  run_cycle(state, {9.2971069147308434, 14800.931993709048, 100.61990922369066}, {});
+}
+void BM_Cycle_Poly7_Wide_LimitCycle(benchmark::State& state) {
+  run_cycle(state, {1880.3735035614507, 3880.9251121043681, 64.713401538391977}, {});
+}
+
+// The explicit RK4 reference at 1e-5 s, for scale.
 void BM_Cycle_Poly7_Empirical_RK4_1e5(benchmark::State& state) {
-  SimOptions o;
-  o.scheme = "rk4";
-  o.max_step_s = 1e-5;
-  run_cycle(state, Gains::empirical(), o);
+  run_cycle(state, Gains::empirical(), with("rk4", 0.0, 1e-5));
 }
 
 }  // namespace
 
 BENCHMARK(BM_Cycle_Poly7_Empirical)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Optimized)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cycle_Poly7_Empirical_FixedROS4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Empirical_ROS3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cycle_Poly7_Empirical_FixedROS3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cycle_Poly7_Empirical_SamplingIncluded)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Empirical_Recorded)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Cycle_Poly7_Wide_FireflyExploit)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cycle_Poly7_Wide_StickSlip)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cycle_Poly7_Wide_LimitCycle)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_Cycle_Poly7_Empirical_RK4_1e5)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 BENCHMARK_MAIN();

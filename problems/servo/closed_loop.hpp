@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "problems/servo/controller.hpp"
 #include "problems/servo/plant_kernel.hpp"
@@ -73,8 +74,12 @@ struct LoopMetrics {
 
 template <class T>
 inline const char* first_bad_component(const X<T>& x, double L, double pmax) {
-  using std::isfinite;
   const double y = value_of(x.y), v = value_of(x.v), p1 = value_of(x.p1), p2 = value_of(x.p2), xv = value_of(x.xv);
+  // Fast path: the range tests also reject NaN in y, p1, p2.
+  if (y >= 0.0 && y <= L && p1 >= 0.0 && p1 <= pmax && p2 >= 0.0 && p2 <= pmax && std::isfinite(v) &&
+      std::isfinite(xv)) {
+    return nullptr;
+  }
   if (!(std::isfinite(y) && std::isfinite(v) && std::isfinite(p1) && std::isfinite(p2) && std::isfinite(xv))) {
     return "non-finite";
   }
@@ -159,11 +164,11 @@ class PeriodIntegrator {
   double w_[5] = {0.0, 0.0, 0.0, 0.0, 0.0};  // 1 / (tol scale_j)
 };
 
-/// Runs one cycle. `sink(k, t, ref, x_k, control_output, aux_k)` is called for every sample that enters
+/// Runs one cycle; reference[k] is the reference at t_k (N + 1 samples). `sink(k, t, ref, x_k, control_output, aux_k)` is called for every sample that enters
 /// the metrics (x_k: the state at t_k, aux_k: the flows at t_k). Returns the failure, if any.
 template <class T, class Sink>
 LoopFailure run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, const GainSet<T>& gains,
-                            const traj::Trajectory& reference, const LoopSettings& ls, const X<T>& x0,
+                            const std::vector<traj::RefSample>& reference, const LoopSettings& ls, const X<T>& x0,
                             LoopMetrics<T>& metrics, LoopStats& stats, Sink&& sink) {
   LoopFailure fail;
   BasicCascadeController<T> controller(ctrl, gains);
@@ -176,7 +181,7 @@ LoopFailure run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, co
   }
   for (std::int64_t k = 0; k <= ls.N; ++k) {
     const double t = static_cast<double>(k) * ls.Ts;
-    const traj::RefSample ref = reference.at(t);
+    const traj::RefSample& ref = reference[static_cast<std::size_t>(k)];
     const BasicControlOutput<T> co = controller.update(x.y, x.v, x.p1, x.p2, ref);
     if (!std::isfinite(value_of(co.u_V))) {
       char when[96];
@@ -198,10 +203,10 @@ LoopFailure run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, co
     }
     using std::abs;
     const T ae = abs_of(co.e_m), au = abs_of(co.u_V);
-    metrics.max_abs_e = select(ae > metrics.max_abs_e, ae, metrics.max_abs_e);
+    metrics.max_abs_e = max_of(metrics.max_abs_e, ae);
     metrics.sse = metrics.sse + co.e_m * co.e_m;
     metrics.ssu = metrics.ssu + co.u_V * co.u_V;
-    metrics.max_abs_u = select(au > metrics.max_abs_u, au, metrics.max_abs_u);
+    metrics.max_abs_u = max_of(metrics.max_abs_u, au);
     ++metrics.samples;
     sink(k, t, ref, xk, co, a0);
     if (fail_at >= 0) {

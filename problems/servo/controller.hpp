@@ -150,8 +150,8 @@ BasicControlOutput<T> control_law(const ControllerParams& c, const GainSet<T>& g
   const T arg1 = select(extend, T(c.ps - in.p1_Pa), T(in.p1_Pa - c.p0));
   const T arg2 = select(extend, T(in.p2_Pa - c.p0), T(c.ps - in.p2_Pa));
   using std::sqrt;
-  const T g1 = sqrt(select(arg1 > c.sqrt_floor, arg1, T(c.sqrt_floor)));
-  const T g2 = sqrt(select(arg2 > c.sqrt_floor, arg2, T(c.sqrt_floor)));
+  const T g1 = sqrt(max_of(arg1, T(c.sqrt_floor)));
+  const T g2 = sqrt(max_of(arg2, T(c.sqrt_floor)));
   const T D = c.A1 * f1 * c.Kv1 * g1 + c.A2 * f2 * c.Kv2 * g2;
   o.N = N;
   o.D = D;

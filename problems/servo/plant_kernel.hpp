@@ -126,7 +126,7 @@ struct Kernel {
 
   template <class T>
   static T floored(const T& r) {
-    return select(r > kJacobianSqrtFloor, r, T(kJacobianSqrtFloor));
+    return max_of(r, T(kJacobianSqrtFloor));
   }
 };
 

@@ -12,6 +12,7 @@
 // What a Jet's derivative is at the model's kinks is decided here and in ScalarTraits<Jet>; see
 // docs/servo-model.md, section "Derivatives".
 
+#include <algorithm>
 #include <cmath>
 
 namespace tb::servo {
@@ -31,6 +32,9 @@ struct ScalarTraits<double> {
   /// tanh; exactly +-1 in double precision for |x| > 19.07, so the call is skipped there.
   static double tanh(double x) { return std::fabs(x) < 20.0 ? std::tanh(x) : std::copysign(1.0, x); }
   static double abs(double x) { return std::fabs(x); }
+  /// max(a, b); ties return a. (std::max compiles to one instruction where a select would branch.)
+  static double max(double a, double b) { return std::max(a, b); }
+  static double min(double a, double b) { return std::min(a, b); }
 };
 
 template <class T, class M>
@@ -41,15 +45,20 @@ template <class T>
 inline double value_of(const T& x) {
   return ScalarTraits<T>::value(x);
 }
+/// max(a, b): a where a >= b (a's derivative on ties), else b.
+template <class T>
+inline T max_of(const T& a, const T& b) {
+  return ScalarTraits<T>::max(a, b);
+}
 /// max(x, 0); at x <= 0 the result is the constant 0 (zero derivative).
 template <class T>
 inline T max0(const T& x) {
-  return select(x > 0.0, x, T(0.0));
+  return max_of(x, T(0.0));
 }
 /// clamp(x, lo, hi); saturated values are constants (zero derivative), x == lo or hi passes x.
 template <class T>
 inline T clamp(const T& x, double lo, double hi) {
-  return select(x < lo, T(lo), select(x > hi, T(hi), x));
+  return ScalarTraits<T>::min(ScalarTraits<T>::max(x, T(lo)), T(hi));
 }
 template <class T>
 inline T abs_of(const T& x) {

@@ -39,12 +39,12 @@ std::string fmt_g(double v) {
 
 // Largest number of samples one simulation may take, and largest number of integration substeps of
 // one run (about 10 s of work with RK4): settings beyond them are refused, not run for minutes.
-constexpr std::int64_t kMaxSamples = 100'000'000;
+constexpr std::int64_t kMaxSamples = 10'000'000;
 constexpr double kMaxRunSubsteps = 1e8;
 
 // One cycle with m substeps per period into res (metrics, series, failure); returns its statistics.
 detail::LoopStats run_once(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
-                           const traj::Trajectory& reference, detail::LoopSettings ls, bool record, SimResult& res) {
+                           const SampledReference& reference, detail::LoopSettings ls, bool record, SimResult& res) {
   const detail::Kernel kern(plant);
   auto& ser = res.series;
   std::vector<double>* const columns[] = {&ser.t_s,   &ser.y_d_m, &ser.y_m,  &ser.e_m,    &ser.v_ms,  &ser.u_V,
@@ -79,12 +79,12 @@ detail::LoopStats run_once(const PlantParams& plant, const ControllerParams& ctr
     }
   };
 
-  const PlantState s0 = initial_state(plant, reference.at(0.0).q_m);
+  const PlantState s0 = initial_state(plant, reference.samples.front().q_m);
   const detail::X<double> x0{s0.y_m, s0.v_ms, s0.p1_Pa, s0.p2_Pa, s0.xv_V};
   detail::LoopMetrics<double> lm;
   detail::LoopStats stats;
   const detail::LoopFailure f =
-      detail::run_closed_loop<double>(kern, ctrl, gain_set(gains), reference, ls, x0, lm, stats, sink);
+      detail::run_closed_loop<double>(kern, ctrl, gain_set(gains), reference.samples, ls, x0, lm, stats, sink);
 
   res.failed = f.failed;
   res.diverged = f.failed;
@@ -136,16 +136,50 @@ double change_between(const SimResult& a, const SimResult& b) {
 
 }  // namespace
 
+SampledReference SampledReference::of(const traj::Trajectory& reference, double Ts) {
+  SampledReference s;
+  s.name = reference.name();
+  s.duration_s = reference.duration_s();
+  s.Ts = Ts;
+  const double T = s.duration_s;
+  if (!(std::isfinite(T) && T >= 0.0)) {
+    s.problem = "trajectory duration is not a finite value >= 0";
+    return s;
+  }
+  if (!(std::isfinite(Ts) && Ts > 0.0)) {
+    s.problem = "sampling period Ts must be finite and > 0, got " + fmt_g(Ts);
+    return s;
+  }
+  const double periods = T / Ts;
+  if (!(periods < static_cast<double>(kMaxSamples))) {
+    s.problem = "T / Ts = " + fmt_g(periods) + " samples is more than the limit of " + std::to_string(kMaxSamples);
+    return s;
+  }
+  const double nearest = std::round(periods);
+  const auto N = static_cast<std::int64_t>(std::fabs(periods - nearest) < 1e-6 ? nearest : std::floor(periods));
+  s.samples.reserve(static_cast<std::size_t>(N + 1));
+  for (std::int64_t k = 0; k <= N; ++k) s.samples.push_back(reference.at(static_cast<double>(k) * Ts));
+  return s;
+}
+
 SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
                    const traj::Trajectory& reference, const SimOptions& options) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimResult r = simulate(plant, ctrl, gains, SampledReference::of(reference, ctrl.Ts), options);
+  r.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
+                   const SampledReference& reference, const SimOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   SimResult res;
   res.plant = plant;
   res.controller = ctrl;
   res.gains = gains;
   res.options = options;
-  res.trajectory_name = reference.name();
-  res.duration_s = reference.duration_s();
+  res.trajectory_name = reference.name;
+  res.duration_s = reference.duration_s;
 
   auto finish = [&]() -> SimResult& {
     res.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -176,17 +210,13 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
   }
   // rk4 has no error estimate: it always takes fixed substeps of max_step (tol is ignored).
   const double tol = *scheme == Scheme::rk4 ? 0.0 : options.tol;
-  const double T = res.duration_s;
-  if (!(std::isfinite(T) && T >= 0.0)) return fail_setup("trajectory duration is not a finite value >= 0");
-
+  if (!reference.problem.empty()) return fail_setup(reference.problem);
   const double Ts = ctrl.Ts;
-  const double periods = T / Ts;
-  if (!(periods < static_cast<double>(kMaxSamples))) {
-    return fail_setup("T / Ts = " + fmt_g(periods) + " samples is more than the limit of " +
-                      std::to_string(kMaxSamples));
+  if (reference.Ts != Ts) {
+    return fail_setup("the reference was sampled at Ts = " + fmt_g(reference.Ts) + " s, the controller runs at " +
+                      fmt_g(Ts) + " s");
   }
-  const double nearest = std::round(periods);
-  const auto N = static_cast<std::int64_t>(std::fabs(periods - nearest) < 1e-6 ? nearest : std::floor(periods));
+  const auto N = static_cast<std::int64_t>(reference.samples.size()) - 1;
   const double steps_d = std::ceil(Ts / options.max_step_s - 1e-9);
   if (!(steps_d <= static_cast<double>(kMaxStepsPerPeriod))) {
     return fail_setup("Ts / sim.max_step = " + fmt_g(steps_d) + " substeps per period is more than the limit of " +

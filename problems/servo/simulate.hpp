@@ -120,10 +120,27 @@ struct SimResult {
   SimSeries series;                    ///< empty unless options.record_series
 };
 
+/// A reference trajectory sampled at the controller's instants t_k = k Ts, k = 0..N, N = T / Ts (rounded
+/// to the nearest integer when within 1e-6 of one, else truncated). Problems that simulate the same
+/// reference many times sample it once (the controller reads nothing else of it).
+struct SampledReference {
+  std::string name;                     ///< the trajectory's name
+  double duration_s = 0.0;              ///< T [s]
+  double Ts = 0.0;                      ///< sampling period [s]
+  std::vector<traj::RefSample> samples; ///< N + 1 samples (empty when T / Ts is not usable)
+  std::string problem;                  ///< why the trajectory could not be sampled (empty when it could)
+
+  /// Samples `reference` at period Ts; never throws for bad numbers (see `problem`).
+  static SampledReference of(const traj::Trajectory& reference, double Ts);
+};
+
 /// Simulates one cycle of `reference` in closed loop. Never throws for bad numbers: invalid settings, a
 /// state that leaves y in [0, L] or a pressure in [0, 2 ps], or a non-finite state end the run early
 /// with failed = true, a reason and the failure time.
 SimResult simulate(const PlantParams& plant, const ControllerParams& controller, const Gains& gains,
                    const traj::Trajectory& reference, const SimOptions& options = {});
+/// The same on a reference sampled beforehand (its Ts must be the controller's).
+SimResult simulate(const PlantParams& plant, const ControllerParams& controller, const Gains& gains,
+                   const SampledReference& reference, const SimOptions& options = {});
 
 }  // namespace tb::servo

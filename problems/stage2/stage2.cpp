@@ -44,11 +44,11 @@ Stage2Model::Stage2Model(Stage2Options options, std::shared_ptr<const traj::Traj
   info_.variable_names = {"Kp_1s", "Kd_Nsm", "lambda_1s"};
   info_.n_ineq = 1;  // stability: 1 - t_fail / T <= 0
   info_.metric_names = stage2_metric_names();
-  // N = T / Ts, rounded as servo::simulate rounds it (nearest integer within 1e-6, else truncated).
-  const double periods = reference_->duration_s() / options_.servo.controller.Ts;
-  const double nearest = std::round(periods);
-  const double N = std::abs(periods - nearest) <= 1e-6 ? nearest : std::floor(periods);
-  info_.n_residuals = static_cast<std::size_t>(N) + 1;
+  // Sampled once: every simulation of this problem reads the same N + 1 reference samples.
+  samples_ = std::make_shared<const servo::SampledReference>(
+      servo::SampledReference::of(*reference_, options_.servo.controller.Ts));
+  if (!samples_->problem.empty()) throw InputError("problem 'servo.stage2': reference: " + samples_->problem);
+  info_.n_residuals = samples_->samples.size();
 }
 
 servo::SimResult Stage2Model::simulate(std::span<const double> x, bool record_series) const {
@@ -58,7 +58,7 @@ servo::SimResult Stage2Model::simulate(std::span<const double> x, bool record_se
   g.lambda_1s = x[2];
   servo::SimOptions sim = options_.sim;
   sim.record_series = record_series;
-  return servo::simulate(options_.servo.plant, options_.servo.controller, g, *reference_, sim);
+  return servo::simulate(options_.servo.plant, options_.servo.controller, g, *samples_, sim);
 }
 
 void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {

@@ -62,6 +62,7 @@ class Stage2Model {
  private:
   Stage2Options options_;
   std::shared_ptr<const traj::Trajectory> reference_;
+  std::shared_ptr<const servo::SampledReference> samples_;  ///< reference_ at the controller's samples
   ProblemInfo info_;
 };
 static_assert(ProblemModel<Stage2Model>);
