@@ -110,9 +110,14 @@ Table table2(const std::vector<PaperSeedRun>& runs) {
   auto gain = [&](std::size_t i) {
     return collect(runs, [i](const auto& r) { return r.stage2.x.size() == 3 ? r.stage2.x[i] : std::nan(""); });
   };
-  t.rows.push_back({"Kp [1/s]", "200", median_range(gain(0), 2, false), "46.01", "200", "46.01"});
-  t.rows.push_back({"Kd [N s/m]", "5000", median_range(gain(1), 2, false), "3891.38", "5000", "3891.38"});
-  t.rows.push_back({"lambda [1/s]", "150", median_range(gain(2), 2, false), "335.96", "150", "335.96"});
+  // The empirical gains of [10] and the paper's optimized gains are published values (servo::Gains).
+  const servo::Gains emp = servo::Gains::empirical(), opt = servo::Gains::optimized();
+  const auto g = [](double v) { return fixed(v, 2); };
+  t.rows.push_back({"Kp [1/s]", g(emp.Kp_1s), median_range(gain(0), 2, false), g(opt.Kp_1s), g(emp.Kp_1s), g(opt.Kp_1s)});
+  t.rows.push_back({"Kd [N s/m]", g(emp.Kd_Nsm), median_range(gain(1), 2, false), g(opt.Kd_Nsm), g(emp.Kd_Nsm),
+                    g(opt.Kd_Nsm)});
+  t.rows.push_back({"lambda [1/s]", g(emp.lambda_1s), median_range(gain(2), 2, false), g(opt.lambda_1s),
+                    g(emp.lambda_1s), g(opt.lambda_1s)});
   t.rows.push_back({"Maximum trajectory tracking error [m]",
                     median_range(collect(runs, [](const auto& r) { return r.empirical.max_error_m; })),
                     median_range(collect(runs, [](const auto& r) { return r.optimized.max_error_m; })),
@@ -139,58 +144,90 @@ Table table2(const std::vector<PaperSeedRun>& runs) {
 
 std::string report_markdown(const PaperArgs& args, const std::vector<PaperSeedRun>& runs, std::size_t representative,
                             const Table& t1, const Table& t2, const traj::TrajectoryMetrics& poly7) {
+  // Every sentence below is computed from the runs; the only constants are the paper's published values
+  // (PaperValues) and the stage-1 limits of the settings the runs used.
   const auto& rep = runs[representative];
-  std::size_t feasible = 0, at_bound = 0;
+  const traj::Stage1Settings limits;
+  const std::size_t n = runs.size();
+  std::size_t feasible = 0, at_upper = 0, at_lower = 0, with_x = 0;
   for (const auto& r : runs) {
     feasible += r.stage1.feasible;
     if (r.stage2.x.size() == 3) {
+      ++with_x;
       const auto& in = r.model->info();
-      for (std::size_t i = 0; i < 3; ++i) at_bound += (r.stage2.x[i] >= in.upper[i] - 1e-9 * in.upper[i]) ? 1 : 0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        at_upper += r.stage2.x[i] >= in.upper[i] - 1e-9 * std::fabs(in.upper[i]) ? 1 : 0;
+        at_lower += r.stage2.x[i] <= in.lower[i] + 1e-9 * std::fabs(in.lower[i]) ? 1 : 0;
+      }
     }
+  }
+  // Distinct end points of stage 2 (relative difference above 1e-6 in any gain).
+  std::vector<std::vector<double>> points;
+  for (const auto& r : runs) {
+    if (r.stage2.x.size() != 3) continue;
+    bool seen = false;
+    for (const auto& p : points) {
+      bool same = true;
+      for (std::size_t i = 0; i < 3; ++i) same = same && std::fabs(p[i] - r.stage2.x[i]) <= 1e-6 * std::fabs(p[i]);
+      seen = seen || same;
+    }
+    if (!seen) points.push_back(r.stage2.x);
   }
   const double tch_peak = median(collect(runs, [](const auto& r) { return r.tch_metrics.objective_peak; }));
   const double red = median(collect(runs, reduction_percent));
-  std::string s;
-  s += "# Reproduction of the paper's results\n\n";
-  s += "Command: `" + args.command_line + "`\n\n";
-  s += "Stage 1 solver: `" + args.stage1_solver + "`; stage 2 solver: `" + args.solver + "`; seeds 1.." +
-       std::to_string(runs.size()) + ". Per-seed data: `runs.csv`, full results with traces: `runs/`. ";
-  s += "Figures 4-8 show seed " + std::to_string(rep.seed) + ", the run with the median optimized RMS error.\n\n";
-  s += t1.markdown() + "\n" + t2.markdown() + "\n";
-  s += "## What agrees and what differs\n\n";
+  const double red_paper_gains = median(collect(runs, [](const auto& r) {
+    return 100.0 * (1.0 - r.paper_gains.max_error_m / r.empirical.max_error_m);
+  }));
   double tch_flow = 0.0;
   for (const auto& r : runs) {
     tch_flow = std::max({tch_flow, r.tch_metrics.max_flow_extend_m3s, r.tch_metrics.max_flow_retract_m3s});
   }
+  const double emp_max = median(collect(runs, [](const auto& r) { return r.empirical.max_error_m; }));
+  const double emp_u = median(collect(runs, [](const auto& r) { return r.empirical.rms_u_V; }));
+  const auto pct = [](double a, double b) { return fixed(100.0 * std::fabs(a - b) / std::fabs(b), 2) + " %"; };
+
+  std::string s;
+  s += "# Reproduction of the paper's results\n\n";
+  s += "Command: `" + args.command_line + "`\n\n";
+  s += "Stage 1 solver: `" + args.stage1_solver + "`; stage 2 solver: `" + args.solver + "`; seeds 1.." +
+       std::to_string(n) + ". Per-seed data: `runs.csv`, full results with traces: `runs/`. ";
+  s += "Figures 4-8 show seed " + std::to_string(rep.seed) + ", the run with the median optimized RMS error.\n\n";
+  s += t1.markdown() + "\n" + t2.markdown() + "\n";
+  s += "## What the runs show\n\n";
   const bool lower_acc = tch_peak < poly7.objective_peak;
-  s += "- **Stage 1.** " + std::to_string(feasible) + " of " + std::to_string(runs.size()) +
+  s += "- **Stage 1.** " + std::to_string(feasible) + " of " + std::to_string(n) +
        " stage-1 runs ended feasible. The TCH's peak acceleration (median " + sci(tch_peak, 4) + " m/s^2) is " +
        (lower_acc ? fixed(poly7.objective_peak / tch_peak, 1) + " times lower than" : std::string("not lower than")) +
        " poly7's (" + sci(poly7.objective_peak, 4) + " m/s^2), and its largest reference flow over all seeds is " +
-       sci(tch_flow, 4) + " m^3/s against the limit 3.2253e-5 m^3/s. The paper's qualitative conclusion (markedly "
-       "lower acceleration and flow, both within the limits) " +
-       (lower_acc && tch_flow <= 3.2253e-5 && feasible == runs.size() ? std::string("holds") : std::string("does NOT hold here")) +
+       sci(tch_flow, 4) + " m^3/s against the limit " + sci(limits.Qmax_m3s, 5) + " m^3/s. The paper's conclusion " +
+       "(markedly lower acceleration and flow, both within the limits) " +
+       (lower_acc && tch_flow <= limits.Qmax_m3s && feasible == n ? std::string("holds here") : std::string("does NOT hold here")) +
        ". The paper prints no numbers for Table I beyond the limits, so only the poly7 row can be compared: its "
-       "reference flow A1*max(v) = " + sci(poly7.max_flow_extend_m3s, 5) +
-       " m^3/s against the 3.2253e-5 m^3/s the paper quotes (0.12 % apart).\n";
-  s += "- **Stage 2.** With the empirical gains our model gives a maximum tracking error of " +
-       sci(median(collect(runs, [](const auto& r) { return r.empirical.max_error_m; })), 4) +
-       " m on TCH (paper: 1.8998e-4 m) and an RMS valve signal of " +
-       fixed(median(collect(runs, [](const auto& r) { return r.empirical.rms_u_V; })), 4) +
-       " V (paper: 0.5131 V). The optimized gains lower the maximum error by " + fixed(red, 1) +
-       " % (median; paper: 27 %).\n";
-  s += "- **Where the optimum lies.** In " + std::to_string(at_bound) + " of " + std::to_string(3 * runs.size()) +
-       " gain components the optimum found sits on the upper bound of the paper's box: in this model the RMS error "
-       "keeps falling with higher gains inside the paper's bounds, so the paper's interior optimum (Kp = 46.01, "
-       "Kd = 3891.38, lambda = 335.96) is not reproduced. Evaluated in our model, the paper's gains give the "
-       "column 'Paper's optimized gains in our model'. The paper's plant parameters are not published; SPEC.md's "
-       "rig P1 was chosen to match its reported figures. Every seed ends at the same point, so the difference lies "
-       "in the model as specified, not in the optimizer's luck.\n";
-  s += "- **Stage-1 solver.** Stage 1 runs our Firefly defaults, not the paper's settings: with alpha0 = 1 and 10 "
-       "generations the paper's Firefly is a near-random search in 17 dimensions (a feasible timing in 2 of 8 seeds "
-       "in our tests; with 100 generations the peak acceleration stayed at 0.08-0.48 m/s^2, mostly above poly7's 0.113 and far "
-       "above the 0.029 m/s^2 our defaults reach). The "
-       "paper does not state its stage-1 budget. `--stage1-solver firefly:preset=paper` runs the paper's settings.\n";
+       "reference flow A1 max(v) = " + sci(poly7.max_flow_extend_m3s, 5) + " m^3/s against the " +
+       sci(PaperValues::poly7_max_flow_m3s, 5) + " m^3/s quoted for [10] (" +
+       pct(poly7.max_flow_extend_m3s, PaperValues::poly7_max_flow_m3s) + " apart).\n";
+  s += "- **Stage 2.** With the empirical gains our model gives a maximum tracking error of " + sci(emp_max, 4) +
+       " m on TCH (paper: " + sci(PaperValues::max_error_empirical_m, 5) + " m, " +
+       pct(emp_max, PaperValues::max_error_empirical_m) + " apart) and an RMS valve signal of " + fixed(emp_u, 4) +
+       " V (paper: " + fixed(PaperValues::rms_u_empirical_V, 4) + " V). The optimized gains lower the maximum error by " +
+       fixed(red, 1) + " % (median; paper: " + fixed(PaperValues::reduction_percent, 0) +
+       " %); the paper's own optimized gains, evaluated in our model, lower it by " + fixed(red_paper_gains, 1) + " %.\n";
+  s += "- **Where the optimum lies.** Of the " + std::to_string(3 * with_x) + " gain components found, " +
+       std::to_string(at_upper) + " sit on the upper bound and " + std::to_string(at_lower) +
+       " on the lower bound of the paper's box. The " + std::to_string(with_x) + " seeds end at " +
+       std::to_string(points.size()) + (points.size() == 1 ? " point" : " distinct points");
+  if (points.size() == 1) {
+    s += ", (" + fixed(points[0][0], 2) + ", " + fixed(points[0][1], 2) + ", " + fixed(points[0][2], 2) + ")";
+  }
+  const servo::Gains po = servo::Gains::optimized();
+  const double pg[3] = {po.Kp_1s, po.Kd_Nsm, po.lambda_1s};
+  bool paper_interior = true;
+  const auto& box = runs.front().model->info();
+  for (std::size_t i = 0; i < 3; ++i) paper_interior = paper_interior && pg[i] > box.lower[i] && pg[i] < box.upper[i];
+  s += ". The paper's optimum (" + fixed(pg[0], 2) + ", " + fixed(pg[1], 2) + ", " + fixed(pg[2], 2) + ") lies " +
+       (paper_interior ? "inside" : "on the boundary of") + " the box; ours " +
+       (at_upper + at_lower == 0 ? "does too" : "does not") +
+       ". The rig's parameters (docs/servo-model.md) are not the paper's, which it does not publish.\n";
   return s;
 }
 

@@ -44,3 +44,11 @@ tunebench_cli_test(trajectory_nonpositive_h 2 "h\\[0\\]"
                    trajectory --h -1,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35)
 tunebench_cli_test(table1_uniform 0 "Max acceleration"
                    table1 --h 0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826 --out table1_out)
+
+# `tunebench paper` with its defaults reproduces the committed results/paper (Tables I and II) within
+# 1e-4 relative, the accuracy the simulation claims in the paper's box, and the README shows the
+# committed Table II: a change that moves the numbers must regenerate results/paper and the README.
+add_test(NAME cli.paper_reproduces_committed_results
+         COMMAND bash -c "rm -rf paper_regression && '$<TARGET_FILE:tunebench>' paper --out paper_regression --no-plots > paper_regression.log 2>&1 || { cat paper_regression.log; exit 1; }; /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/compare_tables.py' paper_regression '${PROJECT_SOURCE_DIR}/results/paper' --rtol 1e-4 --readme '${PROJECT_SOURCE_DIR}/README.md'"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli.paper_reproduces_committed_results PROPERTIES LABELS slow TIMEOUT 600)
