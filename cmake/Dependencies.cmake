@@ -1,4 +1,4 @@
-# All third-party dependencies, found in one place. Each is a Debian package (see ../shared/DEPS.md);
+# All third-party dependencies, found in one place. Each is a Debian package (scripts/setup.sh installs them);
 # a missing one stops configure with the name of the package to install.
 
 macro(tunebench_missing what debian_package)
