@@ -80,6 +80,19 @@ void BM_Cycle_Poly7_Wide_LimitCycle(benchmark::State& state) {
   run_cycle(state, {1880.3735035614507, 3880.9251121043681, 64.713401538391977}, {});
 }
 
+// One stage-2 gradient: values and d(metrics)/d(Kp, Kd, lambda) from one forward-mode (ceres::Jet) run.
+// Compare with BM_Cycle_Poly7_Empirical: the ratio is the cost of a gradient in evaluation equivalents.
+void run_gradient(benchmark::State& state, const Gains& gains) {
+  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
+  tb::servo::GainDerivatives d;
+  for (auto _ : state) {
+    auto r = tb::servo::simulate_with_derivatives({}, {}, gains, ref, {}, d);
+    benchmark::DoNotOptimize(d.rms_error_m[0]);
+  }
+}
+void BM_Gradient_Poly7_Empirical(benchmark::State& state) { run_gradient(state, Gains::empirical()); }
+void BM_Gradient_Poly7_Optimized(benchmark::State& state) { run_gradient(state, Gains::optimized()); }
+
 // The explicit RK4 reference at 1e-5 s, for scale.
 void BM_Cycle_Poly7_Empirical_RK4_1e5(benchmark::State& state) {
   run_cycle(state, Gains::empirical(), with("rk4", 0.0, 1e-5));
@@ -94,6 +107,8 @@ BENCHMARK(BM_Cycle_Poly7_Empirical_ROS3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Empirical_FixedROS3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Empirical_SamplingIncluded)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Empirical_Recorded)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Gradient_Poly7_Empirical)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Gradient_Poly7_Optimized)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Cycle_Poly7_Wide_FireflyExploit)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cycle_Poly7_Wide_StickSlip)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Cycle_Poly7_Wide_LimitCycle)->Unit(benchmark::kMillisecond)->Iterations(3);

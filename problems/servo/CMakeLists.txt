@@ -7,9 +7,10 @@ add_library(tunebench_servo
   servo_config.cpp
   sim_report.cpp
   simulate.cpp
+  simulate_derivatives.cpp
 )
 target_include_directories(tunebench_servo PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunebench_servo
   PUBLIC tunebench_trajectory tunebench_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE tomlplusplus::tomlplusplus
+  PRIVATE tomlplusplus::tomlplusplus Ceres::ceres
 )

@@ -158,7 +158,7 @@ BasicControlOutput<T> control_law(const ControllerParams& c, const GainSet<T>& g
   o.g1 = g1;
   o.g2 = g2;
   o.extend = extend;
-  o.u_raw_V = N / D;
+  o.u_raw_V = quot(N, D);
   o.u_V = clamp(o.u_raw_V, -c.u_max, c.u_max);
   o.e_m = e;
   o.de_ms = de;

@@ -116,8 +116,8 @@ struct Kernel {
     J.j1v = -a.f1 * A1;
     J.j2v = a.f2 * A2;
     // Both branches: dQ1/dp1 = -Kv1 |xv| / (2 r1), dQ2/dp2 = +Kv2 |xv| / (2 r2).
-    J.j11 = -0.5 * a.f1 * Kv1 * axv / floored(a.r1);
-    J.j22 = -0.5 * a.f2 * Kv2 * axv / floored(a.r2);
+    J.j11 = quot(T(-0.5 * a.f1 * Kv1 * axv), floored(a.r1));
+    J.j22 = quot(T(-0.5 * a.f2 * Kv2 * axv), floored(a.r2));
     J.j1x = a.f1 * Kv1 * a.r1;
     J.j2x = -a.f2 * Kv2 * a.r2;
     J.jxx = T(-inv_tau);
@@ -144,8 +144,8 @@ struct WSolve {
   WSolve(const Kernel& k, const X<T>& x, const X<T>& d, const Aux<T>& a, double g_, double dx) : g(g_) {
     const T r1f = Kernel::floored(a.r1), r2f = Kernel::floored(a.r2);
     const T axv = abs_of(x.xv);
-    const T d1 = r1f / (r1f + g * (0.5 * a.f1 * k.Kv1 * axv));  // 1 / (1 - g j11)
-    const T d2 = r2f / (r2f + g * (0.5 * a.f2 * k.Kv2 * axv));  // 1 / (1 - g j22)
+    const T d1 = quot(r1f, T(r1f + g * (0.5 * a.f1 * k.Kv1 * axv)));  // 1 / (1 - g j11)
+    const T d2 = quot(r2f, T(r2f + g * (0.5 * a.f2 * k.Kv2 * axv)));  // 1 / (1 - g j22)
     const T jvv = -(k.B + k.Fc * k.inv_vs * (1.0 - a.th * a.th)) * k.inv_M;
     gjv1 = T(g * k.A1 * k.inv_M);
     gjv2 = T(-g * k.A2 * k.inv_M);

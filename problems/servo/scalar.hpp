@@ -32,6 +32,7 @@ struct ScalarTraits<double> {
   /// tanh; exactly +-1 in double precision for |x| > 19.07, so the call is skipped there.
   static double tanh(double x) { return std::fabs(x) < 20.0 ? std::tanh(x) : std::copysign(1.0, x); }
   static double abs(double x) { return std::fabs(x); }
+  static double div(double a, double b) { return a / b; }
   /// max(a, b); ties return a. (std::max compiles to one instruction where a select would branch.)
   static double max(double a, double b) { return std::max(a, b); }
   static double min(double a, double b) { return std::min(a, b); }
@@ -44,6 +45,11 @@ inline T select(const M& c, const T& a, const T& b) {
 template <class T>
 inline double value_of(const T& x) {
   return ScalarTraits<T>::value(x);
+}
+/// a / b. (For Jets this keeps the value part a.a / b.a bit for bit; ceres::Jet divides through 1 / b.)
+template <class T>
+inline T quot(const T& a, const T& b) {
+  return ScalarTraits<T>::div(a, b);
 }
 /// max(a, b): a where a >= b (a's derivative on ties), else b.
 template <class T>

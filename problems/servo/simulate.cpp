@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "core/options.hpp"
-#include "problems/servo/closed_loop.hpp"
+#include "problems/servo/simulate_impl.hpp"
 
 namespace tb::servo {
 
@@ -41,73 +41,6 @@ std::string fmt_g(double v) {
 // one run (about 10 s of work with RK4): settings beyond them are refused, not run for minutes.
 constexpr std::int64_t kMaxSamples = 10'000'000;
 constexpr double kMaxRunSubsteps = 1e8;
-
-// One cycle with m substeps per period into res (metrics, series, failure); returns its statistics.
-detail::LoopStats run_once(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
-                           const SampledReference& reference, detail::LoopSettings ls, bool record, SimResult& res) {
-  const detail::Kernel kern(plant);
-  auto& ser = res.series;
-  std::vector<double>* const columns[] = {&ser.t_s,   &ser.y_d_m, &ser.y_m,  &ser.e_m,    &ser.v_ms,  &ser.u_V,
-                                          &ser.p1_Pa, &ser.p2_Pa, &ser.xv_V, &ser.q1_m3s, &ser.q2_m3s};
-  for (auto* v : columns) v->clear();
-  if (record) {
-    for (auto* v : columns) v->reserve(static_cast<std::size_t>(ls.N + 1));
-  }
-
-  double max_q1 = 0.0, max_q2 = 0.0;
-  double p1_lo = std::numeric_limits<double>::infinity(), p1_hi = -p1_lo, p2_lo = p1_lo, p2_hi = -p1_lo;
-  auto sink = [&](std::int64_t, double t, const traj::RefSample& ref, const detail::X<double>& xk,
-                  const ControlOutput& co, const detail::Aux<double>& a0) {
-    max_q1 = std::max(max_q1, std::fabs(a0.q1));
-    max_q2 = std::max(max_q2, std::fabs(a0.q2));
-    p1_lo = std::min(p1_lo, xk.p1);
-    p1_hi = std::max(p1_hi, xk.p1);
-    p2_lo = std::min(p2_lo, xk.p2);
-    p2_hi = std::max(p2_hi, xk.p2);
-    if (record) {
-      ser.t_s.push_back(t);
-      ser.y_d_m.push_back(ref.q_m);
-      ser.y_m.push_back(xk.y);
-      ser.e_m.push_back(co.e_m);
-      ser.v_ms.push_back(xk.v);
-      ser.u_V.push_back(co.u_V);
-      ser.p1_Pa.push_back(xk.p1);
-      ser.p2_Pa.push_back(xk.p2);
-      ser.xv_V.push_back(xk.xv);
-      ser.q1_m3s.push_back(a0.q1);
-      ser.q2_m3s.push_back(a0.q2);
-    }
-  };
-
-  const PlantState s0 = initial_state(plant, reference.samples.front().q_m);
-  const detail::X<double> x0{s0.y_m, s0.v_ms, s0.p1_Pa, s0.p2_Pa, s0.xv_V};
-  detail::LoopMetrics<double> lm;
-  detail::LoopStats stats;
-  const detail::LoopFailure f =
-      detail::run_closed_loop<double>(kern, ctrl, gain_set(gains), reference.samples, ls, x0, lm, stats, sink);
-
-  res.failed = f.failed;
-  res.diverged = f.failed;
-  res.failure_reason = f.reason;
-  res.failure_time_s.reset();
-  if (f.failed) res.failure_time_s = f.time_s;
-  res.samples_done = lm.samples;
-  res.substeps = ls.m;
-  res.step_s = ls.Ts / ls.m;
-  const double n = static_cast<double>(std::max<std::int64_t>(lm.samples, 1));
-  const bool any = lm.samples > 0;
-  res.max_error_m = any ? lm.max_abs_e : 0.0;
-  res.rms_error_m = any ? std::sqrt(lm.sse / n) : 0.0;
-  res.rms_u_V = any ? std::sqrt(lm.ssu / n) : 0.0;
-  res.max_abs_u_V = any ? lm.max_abs_u : 0.0;
-  res.max_flow_chamber1_m3s = any ? max_q1 : 0.0;
-  res.max_flow_chamber2_m3s = any ? max_q2 : 0.0;
-  res.p1_min_Pa = any ? p1_lo : 0.0;
-  res.p1_max_Pa = any ? p1_hi : 0.0;
-  res.p2_min_Pa = any ? p2_lo : 0.0;
-  res.p2_max_Pa = any ? p2_hi : 0.0;
-  return stats;
-}
 
 double relative_change(double a, double b) {
   const double scale = std::max(std::fabs(a), std::fabs(b));
@@ -170,10 +103,11 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
   return r;
 }
 
-SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
-                   const SampledReference& reference, const SimOptions& options) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  SimResult res;
+namespace detail {
+
+RunPlan plan_run(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
+                 const SampledReference& reference, const SimOptions& options, SimResult& res) {
+  RunPlan plan;
   res.plant = plant;
   res.controller = ctrl;
   res.gains = gains;
@@ -181,15 +115,11 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
   res.trajectory_name = reference.name;
   res.duration_s = reference.duration_s;
 
-  auto finish = [&]() -> SimResult& {
-    res.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    return res;
-  };
-  auto fail_setup = [&](std::string why) -> SimResult& {
+  auto fail_setup = [&](std::string why) -> RunPlan {
     res.failed = true;
     res.failure_reason = "invalid settings: " + std::move(why);
     res.failure_time_s = 0.0;
-    return finish();
+    return plan;
   };
 
   if (auto why = plant.validate(); !why.empty()) return fail_setup(why);
@@ -241,46 +171,65 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
     }
   }
   res.samples_planned = N + 1;
+  plan.ls.scheme = *scheme == Scheme::ros3 ? StepScheme::ros3
+                   : *scheme == Scheme::rk4 ? StepScheme::rk4
+                                            : StepScheme::ros4;
+  plan.ls.Ts = Ts;
+  plan.ls.N = N;
+  plan.ls.m = m_min;
+  plan.ls.tol = tol;
+  plan.m_max = m_max;
+  plan.ok = true;
+  return plan;
+}
 
-  detail::LoopSettings ls;
-  ls.scheme = *scheme == Scheme::ros3 ? detail::StepScheme::ros3
-              : *scheme == Scheme::rk4 ? detail::StepScheme::rk4
-                                       : detail::StepScheme::ros4;
-  ls.Ts = Ts;
-  ls.N = N;
-  ls.m = m_min;
-  ls.tol = tol;
-
-  const detail::LoopStats first = run_once(plant, ctrl, gains, reference, ls, options.record_series, res);
+void refine(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
+            const SampledReference& reference, const SimOptions& options, const RunPlan& plan,
+            const LoopStats& first, SimResult& res) {
   res.runs = 1;
   res.substeps_total = first.substeps;
   res.stressed_periods = first.stressed_periods;
-  if (tol > 0.0 && (first.stressed_periods > 0 || res.failed)) {
-    // Check against finer runs (2m, 4m, ...) until two agree on what the user reads.
-    ls.tol = 0.0;
-    SimResult prev = res;
-    res.converged = false;
-    while (ls.m < m_max) {
-      ls.m = std::min(2 * ls.m, m_max);
-      SimResult next = res;
-      const detail::LoopStats st = run_once(plant, ctrl, gains, reference, ls, options.record_series, next);
-      ++res.runs;
-      res.substeps_total += st.substeps;
-      const double change = change_between(prev, next);
-      const int runs = res.runs;
-      const std::int64_t total = res.substeps_total;
-      const std::int64_t stressed = res.stressed_periods;
-      res = std::move(next);
-      res.runs = runs;
-      res.substeps_total = total;
-      res.stressed_periods = stressed;
-      res.refinement_change = change;
-      res.converged = change <= options.check;
-      if (res.converged) break;
-      prev = res;
-    }
+  if (!(plan.ls.tol > 0.0 && (first.stressed_periods > 0 || res.failed))) return;
+  // Check against finer runs (2m, 4m, ...) until two agree on what the user reads.
+  LoopSettings ls = plan.ls;
+  ls.tol = 0.0;
+  SimResult prev = res;
+  res.converged = false;
+  LoopMetrics<double> lm;
+  while (ls.m < plan.m_max) {
+    ls.m = std::min(2 * ls.m, plan.m_max);
+    SimResult next = res;
+    const LoopStats st = run_once<double>(plant, ctrl, gain_set(gains), reference, ls, options.record_series, next, lm);
+    const int runs = res.runs + 1;
+    const std::int64_t total = res.substeps_total + st.substeps;
+    const std::int64_t stressed = res.stressed_periods;
+    const double change = change_between(prev, next);
+    res = std::move(next);
+    res.runs = runs;
+    res.substeps_total = total;
+    res.stressed_periods = stressed;
+    res.refinement_change = change;
+    res.converged = change <= options.check;
+    if (res.converged) break;
+    prev = res;
   }
-  return finish();
+}
+
+}  // namespace detail
+
+SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
+                   const SampledReference& reference, const SimOptions& options) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimResult res;
+  const detail::RunPlan plan = detail::plan_run(plant, ctrl, gains, reference, options, res);
+  if (plan.ok) {
+    detail::LoopMetrics<double> lm;
+    const detail::LoopStats first = detail::run_once<double>(plant, ctrl, gain_set(gains), reference, plan.ls,
+                                                             options.record_series, res, lm);
+    detail::refine(plant, ctrl, gains, reference, options, plan, first, res);
+  }
+  res.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
 }
 
 }  // namespace tb::servo

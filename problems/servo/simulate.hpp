@@ -8,6 +8,7 @@
 // metric is taken over the N + 1 samples only (state at t_k, u_k including u_N), so it does not depend
 // on the integration scheme beyond the scheme's accuracy.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -142,5 +143,25 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& controller,
 /// The same on a reference sampled beforehand (its Ts must be the controller's).
 SimResult simulate(const PlantParams& plant, const ControllerParams& controller, const Gains& gains,
                    const SampledReference& reference, const SimOptions& options = {});
+
+/// Exact derivatives of the metrics with respect to the gains (Kp [1/s], Kd [N s/m], lambda [1/s]),
+/// from forward-mode automatic differentiation (ceres::Jet) through the same simulation: plant,
+/// controller, the Rosenbrock steps with their Jacobian, and the metrics. The substep count is the one
+/// the double simulation chooses (on values only), so these are the derivatives of the sequence of
+/// steps actually taken. What is returned at kinks: problems/servo/scalar_jet.hpp.
+struct GainDerivatives {
+  std::array<double, 3> rms_error_m{};  ///< d rms_error / d (Kp, Kd, lambda)
+  std::array<double, 3> max_error_m{};  ///< d max_error (the sample where the max is attained)
+  std::array<double, 3> rms_u_V{};
+  std::array<double, 3> max_abs_u_V{};
+  /// d e_k / d gains for every sample simulated (only when asked for): the Jacobian of the residuals.
+  std::vector<std::array<double, 3>> e_m;
+};
+
+/// simulate() plus the derivatives. The result's values are those of simulate() with the same
+/// arguments, bit for bit. With per_sample, d.e_m has one row per sample simulated.
+SimResult simulate_with_derivatives(const PlantParams& plant, const ControllerParams& controller, const Gains& gains,
+                                    const SampledReference& reference, const SimOptions& options,
+                                    GainDerivatives& d, bool per_sample = false);
 
 }  // namespace tb::servo

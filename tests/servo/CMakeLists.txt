@@ -3,6 +3,7 @@ add_executable(servo_tests
   controller_test.cpp
   simulate_test.cpp
   accuracy_test.cpp
+  derivatives_test.cpp
   report_config_test.cpp
 )
 target_link_libraries(servo_tests PRIVATE tunebench_servo GTest::gtest_main)
