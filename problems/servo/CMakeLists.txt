@@ -2,6 +2,7 @@
 # closed-loop simulation of one cycle with the section-5 metrics, and its JSON/CSV/TOML plumbing.
 add_library(tunebench_servo
   controller.cpp
+  loop_damping.cpp
   plant.cpp
   plant_params.cpp
   servo_config.cpp

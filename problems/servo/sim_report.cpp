@@ -75,6 +75,7 @@ nlohmann::json to_json(const SimResult& r) {
                       {"substeps_total", r.substeps_total},
                       {"stressed_periods", r.stressed_periods},
                       {"refinement_change", num(r.refinement_change)},
+                      {"loop_mode_modulus", num(r.loop_mode_modulus)},
                       {"converged", r.converged}};
   j["settings"] = settings_json(r);
   return j;

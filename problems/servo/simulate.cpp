@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/options.hpp"
+#include "problems/servo/loop_damping.hpp"
 #include "problems/servo/simulate_impl.hpp"
 
 namespace tb::servo {
@@ -22,6 +23,10 @@ void SimOptions::bind(tb::OptionBinder& b, const std::string& prefix) {
         {.min = 0.0, .max = 1.0});
   b.add(prefix + "check", check, "relative agreement of every metric between successive refinements",
         {.min = 1e-12, .max = 1.0});
+  b.add(prefix + "min_damping", min_damping,
+        "least decay per controller period of the loop's oscillatory modes (linearized at the peak-speed samples) "
+        "below which a run is checked against finer ones (0 = no such check)",
+        {.min = 0.0, .max = 1.0});
   b.add(prefix + "max_step", max_step_s, "largest integration substep [s]; substeps per period >= ceil(Ts / max_step)",
         {.min = 1e-8, .max = 0.1});
   b.add(prefix + "max_substeps", max_substeps, "most substeps per controller period the refinement may reach",
@@ -179,17 +184,50 @@ RunPlan plan_run(const PlantParams& plant, const ControllerParams& ctrl, const G
   plan.ls.m = m_min;
   plan.ls.tol = tol;
   plan.m_max = m_max;
+  if (!(std::isfinite(options.min_damping) && options.min_damping >= 0.0 && options.min_damping <= 1.0)) {
+    return fail_setup("sim.min_damping must lie in [0, 1], got " + fmt_g(options.min_damping));
+  }
+  plan.min_damping = tol > 0.0 ? options.min_damping : 0.0;
   plan.ok = true;
   return plan;
 }
 
+Capture peak_speed_samples(const SampledReference& reference) {
+  Capture c;
+  double vmax = -HUGE_VAL, vmin = HUGE_VAL;
+  for (std::size_t k = 0; k < reference.samples.size(); ++k) {
+    const double v = reference.samples[k].v_ms;
+    if (v > vmax) {
+      vmax = v;
+      c.k[0] = static_cast<std::int64_t>(k);
+    }
+    if (v < vmin) {
+      vmin = v;
+      c.k[1] = static_cast<std::int64_t>(k);
+    }
+  }
+  return c;
+}
+
 void refine(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
             const SampledReference& reference, const SimOptions& options, const RunPlan& plan,
-            const LoopStats& first, SimResult& res) {
+            const LoopStats& first, const Capture& capture, SimResult& res) {
   res.runs = 1;
   res.substeps_total = first.substeps;
   res.stressed_periods = first.stressed_periods;
-  if (!(plan.ls.tol > 0.0 && (first.stressed_periods > 0 || res.failed))) return;
+  if (!(plan.ls.tol > 0.0)) return;
+  bool check = first.stressed_periods > 0 || res.failed;
+  if (!check && plan.min_damping > 0.0) {
+    const Kernel kern(plant);
+    for (int i = 0; i < 2; ++i) {
+      if (!capture.got[i]) continue;
+      const double z = oscillatory_mode_modulus(kern, ctrl, gain_set(gains), capture.x[i], capture.v_prev[i],
+                                                reference.samples[static_cast<std::size_t>(capture.k[i])]);
+      res.loop_mode_modulus = std::max(res.loop_mode_modulus, z);
+    }
+    check = res.loop_mode_modulus > 1.0 - plan.min_damping;
+  }
+  if (!check) return;
   // Check against finer runs (2m, 4m, ...) until two agree on what the user reads.
   LoopSettings ls = plan.ls;
   ls.tol = 0.0;
@@ -224,9 +262,10 @@ SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const
   const detail::RunPlan plan = detail::plan_run(plant, ctrl, gains, reference, options, res);
   if (plan.ok) {
     detail::LoopMetrics<double> lm;
+    detail::Capture capture = detail::peak_speed_samples(reference);
     const detail::LoopStats first = detail::run_once<double>(plant, ctrl, gain_set(gains), reference, plan.ls,
-                                                             options.record_series, res, lm);
-    detail::refine(plant, ctrl, gains, reference, options, plan, first, res);
+                                                             options.record_series, res, lm, nullptr, &capture);
+    detail::refine(plant, ctrl, gains, reference, options, plan, first, capture, res);
   }
   res.sim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;

@@ -32,7 +32,8 @@ inline constexpr int kMaxStepsPerPeriod = 100'000;
 /// sim.max_substeps, sim.record). Error control (docs/servo-model.md, section 4):
 ///  1. the cycle is integrated with m = ceil(Ts / max_step) equal substeps in every controller period,
 ///     measuring the embedded Rosenbrock error estimate of every substep against tol;
-///  2. if some substep's estimate exceeded tol (or the run diverged), the cycle is integrated again with
+///  2. if some substep's estimate exceeded tol, the run diverged, or the loop is lightly damped
+///     (min_damping), the cycle is integrated again with
 ///     2m substeps, and so on, until two successive runs agree on every metric (and on the failure
 ///     time) within the relative tolerance `check`, or max_substeps is reached; the finer run is kept.
 /// The embedded estimate alone is not a reliable guide in this closed loop (the controller amplifies
@@ -49,6 +50,11 @@ struct SimOptions {
   double tol = 1e-4;
   /// Relative agreement of the metrics between two successive refinements that ends the refinement.
   double check = 1e-4;
+  /// A run is also checked when the loop is lightly damped: when its least-damped mode faster than
+  /// 0.2 rad per period (linearized at the samples of peak reference speed) decays by less than this
+  /// fraction per controller period. One step per period then damps the loop's own oscillation, which
+  /// the error estimate cannot see. 0 switches this check off.
+  double min_damping = 0.03;
   /// Largest integration substep [s]: each controller period has at least ceil(Ts / max_step) equal
   /// substeps (exactly that many when tol = 0).
   double max_step_s = 1.0e-3;
@@ -58,7 +64,7 @@ struct SimOptions {
   /// Keep the per-sample series (t, y_d, y, e, u, p1, p2, flows) in SimResult::series.
   bool record_series = false;
 
-  /// Keys scheme, tol, check, max_step, max_substeps, record (each prefixed by `prefix`).
+  /// Keys scheme, tol, check, min_damping, max_step, max_substeps, record (each prefixed by `prefix`).
   void bind(tb::OptionBinder& b, const std::string& prefix);
   void bind(tb::OptionBinder& b) { bind(b, ""); }
 };
@@ -109,6 +115,9 @@ struct SimResult {
   double refinement_change = 0.0;      ///< largest relative change of a metric between the last two runs
                                        ///< (0 after one run): an estimate of the error left
   bool converged = true;               ///< false when max_substeps ended the refinement above `check`
+  /// Largest |z| of the loop's modes faster than 0.2 rad per period, linearized at the peak-speed
+  /// samples of the first run (0: not computed, i.e. error control off or the run was checked anyway).
+  double loop_mode_modulus = 0.0;
 
   // Settings used, copied for reporting.
   PlantParams plant;

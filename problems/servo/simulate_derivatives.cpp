@@ -35,20 +35,21 @@ SimResult simulate_with_derivatives(const PlantParams& plant, const ControllerPa
   detail::LoopMetrics<Jet3> lm;
   std::vector<Jet3> e;
   // First run in Jet (its values are the double run's): kept when it needs no check.
-  const detail::LoopStats first =
-      detail::run_once<Jet3>(plant, ctrl, g, reference, plan.ls, options.record_series, res, lm, per_sample ? &e : nullptr);
-  if (plan.ls.tol > 0.0 && (first.stressed_periods > 0 || res.failed)) {
+  detail::Capture capture = detail::peak_speed_samples(reference);
+  const detail::LoopStats first = detail::run_once<Jet3>(plant, ctrl, g, reference, plan.ls, options.record_series,
+                                                         res, lm, per_sample ? &e : nullptr, &capture);
+  SimResult checked = res;
+  detail::refine(plant, ctrl, gains, reference, options, plan, first, capture, checked);
+  if (checked.runs > 1) {
     // The substep count comes from the double refinement; then one Jet run with that count.
-    res = simulate(plant, ctrl, gains, reference, options);
+    res = std::move(checked);
     detail::LoopSettings ls = plan.ls;
     ls.m = res.substeps;
     ls.tol = 0.0;
     SimResult jet_run = res;
     detail::run_once<Jet3>(plant, ctrl, g, reference, ls, false, jet_run, lm, per_sample ? &e : nullptr);
   } else {
-    res.runs = 1;
-    res.substeps_total = first.substeps;
-    res.stressed_periods = first.stressed_periods;
+    res = std::move(checked);
   }
   if (lm.samples > 0) {
     const double n = static_cast<double>(lm.samples);

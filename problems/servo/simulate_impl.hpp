@@ -17,6 +17,7 @@ struct RunPlan {
   bool ok = false;        ///< false: the settings are invalid and res holds the failure
   LoopSettings ls;        ///< first run (m = m_min, tol > 0 when error-controlled)
   int m_max = 1;          ///< most substeps the refinement may reach
+  double min_damping = 0.0;  ///< > 0: check lightly damped loops (SimOptions::min_damping)
 };
 
 /// Validates the settings and fills the run-independent fields of res (settings, sample count);
@@ -24,17 +25,31 @@ struct RunPlan {
 RunPlan plan_run(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
                  const SampledReference& reference, const SimOptions& options, SimResult& res);
 
-/// The refinement of SimOptions (runs with 2m, 4m, ... substeps after a first run that needs a check);
+struct Capture;
+
+/// The refinement of SimOptions (runs with 2m, 4m, ... substeps after a first run that needs a check:
+/// its error estimate exceeded tol, it diverged, or the loop is lightly damped at the captured states);
 /// res holds the first run on entry and the run kept on exit.
 void refine(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
             const SampledReference& reference, const SimOptions& options, const RunPlan& plan,
-            const LoopStats& first, SimResult& res);
+            const LoopStats& first, const Capture& capture, SimResult& res);
+
+/// States kept from a run at chosen samples (for the damping check of the error control).
+struct Capture {
+  std::int64_t k[2] = {-1, -1};  ///< sample indices (-1: none)
+  X<double> x[2]{};              ///< state at t_k
+  double v_prev[2] = {0.0, 0.0}; ///< velocity at t_{k-1} [m/s]
+  bool got[2] = {false, false};
+};
+
+/// The samples of largest and smallest reference velocity (where the loop moves fastest each way).
+Capture peak_speed_samples(const SampledReference& reference);
 
 // One cycle with m substeps per period into res (metrics, series, failure); returns its statistics.
 template <class T>
 LoopStats run_once(const PlantParams& plant, const ControllerParams& ctrl, const GainSet<T>& gains,
                    const SampledReference& reference, const LoopSettings& ls, bool record, SimResult& res,
-                   LoopMetrics<T>& lm, std::vector<T>* e_k = nullptr) {
+                   LoopMetrics<T>& lm, std::vector<T>* e_k = nullptr, Capture* capture = nullptr) {
   const Kernel kern(plant);
   auto& ser = res.series;
   std::vector<double>* const columns[] = {&ser.t_s,   &ser.y_d_m, &ser.y_m,  &ser.e_m,    &ser.v_ms,  &ser.u_V,
@@ -47,7 +62,8 @@ LoopStats run_once(const PlantParams& plant, const ControllerParams& ctrl, const
   double max_q1 = 0.0, max_q2 = 0.0;
   double p1_lo = std::numeric_limits<double>::infinity(), p1_hi = -p1_lo, p2_lo = p1_lo, p2_hi = -p1_lo;
   if (e_k) e_k->clear();
-  auto sink = [&](std::int64_t, double t, const traj::RefSample& ref, const X<T>& xk, const BasicControlOutput<T>& co,
+  double v_last = 0.0;
+  auto sink = [&](std::int64_t k, double t, const traj::RefSample& ref, const X<T>& xk, const BasicControlOutput<T>& co,
                   const Aux<T>& a0) {
     max_q1 = std::max(max_q1, std::fabs(value_of(a0.q1)));
     max_q2 = std::max(max_q2, std::fabs(value_of(a0.q2)));
@@ -56,6 +72,16 @@ LoopStats run_once(const PlantParams& plant, const ControllerParams& ctrl, const
     p2_lo = std::min(p2_lo, value_of(xk.p2));
     p2_hi = std::max(p2_hi, value_of(xk.p2));
     if (e_k) e_k->push_back(co.e_m);
+    if (capture) {
+      for (int i = 0; i < 2; ++i) {
+        if (capture->k[i] == k) {
+          capture->x[i] = {value_of(xk.y), value_of(xk.v), value_of(xk.p1), value_of(xk.p2), value_of(xk.xv)};
+          capture->v_prev[i] = k == 0 ? value_of(xk.v) : v_last;
+          capture->got[i] = true;
+        }
+      }
+      v_last = value_of(xk.v);
+    }
     if (record) {
       ser.t_s.push_back(t);
       ser.y_d_m.push_back(ref.q_m);

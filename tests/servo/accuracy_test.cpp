@@ -103,7 +103,11 @@ const std::vector<Case>& wide_cases() {
       {{9.2971069147308434, 14800.931993709048, 100.61990922369066}, {}, "wide box: stick-slip oscillation"},
       {{759.21152, 6448.2961, 257.85580}, {}, "wide box: 41 % off with one step"},
       {{1880.3735035614507, 3880.9251121043681, 64.713401538391977}, {}, "wide box: limit cycle after each stroke"},
-      {{407.09731215825605, 106.29343865405582, 1547.8365860363792}, {}, "wide box: needs 64 substeps"}};
+      {{407.09731215825605, 106.29343865405582, 1547.8365860363792}, {}, "wide box: needs 64 substeps"},
+      // Lightly damped loops whose one-step solution the error estimate does not flag: only the damping
+      // check of the error control catches them.
+      {{41.81176553490375, 5812.676493279268, 601.6580473686387}, {}, "wide box: Firefly's optimum, 1.3 % off"},
+      {{628.18554061687630, 7685.796269417797, 3.1813894402984397}, {}, "wide box: 6e-4 off"}};
   return cases;
 }
 
@@ -122,13 +126,29 @@ TEST(ServoErrorControl, PlantVariationsWithin1e3OfTheReference) {
 
 // The same cases with error control off (one ROS4 step per period): the check above is not vacuous.
 TEST(ServoErrorControl, OneStepPerPeriodIsWrongOnTheWideCases) {
-  int wrong = 0;
   for (const Case& c : wide_cases()) {
     const SimResult ref = run(c, fixed("rk4", 2e-6));
     const SimResult coarse = run(c, fixed("ros4", 1e-3));
-    wrong += coarse.failed || deviation(coarse, ref) > 1e-2;
+    EXPECT_TRUE(coarse.failed || deviation(coarse, ref) > 5e-4) << c.why;
   }
-  EXPECT_EQ(wrong, static_cast<int>(wide_cases().size()));
+}
+
+// Which trigger sends a run to the check: the error estimate, or the loop's damping.
+TEST(ServoErrorControl, LightlyDampedLoopsAreCheckedEvenWhenTheEstimateIsSmall) {
+  const Case optimum = wide_cases()[6];
+  const SimResult r = run(optimum, SimOptions{});
+  EXPECT_EQ(r.stressed_periods, 0);  // the estimate alone would keep the first run
+  EXPECT_GT(r.loop_mode_modulus, 0.97);
+  EXPECT_GT(r.runs, 1);
+  SimOptions no_damping_check;
+  no_damping_check.min_damping = 0.0;
+  EXPECT_EQ(run(optimum, no_damping_check).runs, 1);
+  // The paper box's loops are well damped: its least-damped fast mode decays by more than 3 % a period.
+  for (const Gains& g : {Gains{200, 5000, 150}, Gains{250, 4100, 350}, Gains{46.01, 3891.38, 335.96}}) {
+    const SimResult p = run({g, {}, ""}, SimOptions{});
+    EXPECT_GT(p.loop_mode_modulus, 0.0);
+    EXPECT_LT(p.loop_mode_modulus, 0.97);
+  }
 }
 
 // The references are converged: an implicit scheme with 512 substeps per period (about 2e-6 s) agrees
