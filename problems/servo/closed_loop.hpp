@@ -119,27 +119,17 @@ class PeriodIntegrator {
     }
   }
 
-  /// Error norm of an estimate: max_j |err_j| / (tol scale_j), on the value part (NaN counts as huge).
-  template <class T>
-  double error_norm(const X<T>& err) const {
-    const double e = std::max(std::max(std::max(std::fabs(value_of(err.y)) * w_[0], std::fabs(value_of(err.v)) * w_[1]),
-                                       std::max(std::fabs(value_of(err.p1)) * w_[2], std::fabs(value_of(err.p2)) * w_[3])),
-                              std::fabs(value_of(err.xv)) * w_[4]);
-    return std::isnan(e) ? HUGE_VAL : e;
-  }
-
   /// Integrates x over one period with the valve target held. a0 receives the auxiliaries of f at the
   /// start. Returns the index of the substep whose state failed the range check (0-based), or -1.
   template <class T>
   int period(X<T>& x, const T& s, Aux<T>& a0, LoopStats& stats, const char** bad) const {
     const bool estimate = s_.tol > 0.0;
-    X<T> err;
+    const double* w = estimate ? w_ : nullptr;
     Aux<T> tmp;
     double emax = 0.0;
     int fail_at = -1;
     for (int i = 0; i < s_.m; ++i) {
-      stepper_.step(x, s, i == 0 ? a0 : tmp, estimate ? &err : nullptr);
-      if (estimate) emax = std::max(emax, error_norm(err));
+      emax = std::max(emax, stepper_.step(x, s, i == 0 ? a0 : tmp, w));
       if (const char* b = first_bad_component(x, k_.L, 2.0 * k_.ps)) {
         *bad = b;
         fail_at = i;

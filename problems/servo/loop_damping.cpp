@@ -11,9 +11,10 @@
 namespace tb::servo::detail {
 
 namespace {
-// Substeps of the linearized period: h = Ts / 8 resolves the hydraulic mode (about 800 rad/s) with
-// omega h = 0.1, so the map is that of the plant, not of a coarse step.
-constexpr int kLinearizationSubsteps = 8;
+// Substeps of the linearized period: h = Ts / 4 resolves the hydraulic mode (about 800 rad/s) with
+// omega h = 0.2, so the map is that of the plant, not of a coarse step (8 substeps change the moduli
+// of the tested cases in the fifth digit).
+constexpr int kLinearizationSubsteps = 4;
 // Modes slower than this phase advance per period are left out: one step per period integrates
 // them accurately (omega h < 0.2).
 constexpr double kMinPhase_rad = 0.2;
@@ -32,7 +33,7 @@ double oscillatory_mode_modulus(const Kernel& kernel, const ControllerParams& ct
   if (kernel.ideal) x.xv = u;
   const Stepper step(kernel, StepScheme::ros4, ctrl.Ts / kLinearizationSubsteps);
   Aux<J> aux;
-  for (int i = 0; i < kLinearizationSubsteps; ++i) step.step(x, u, aux, static_cast<X<J>*>(nullptr));
+  for (int i = 0; i < kLinearizationSubsteps; ++i) step.step(x, u, aux);
   // Rows: y, v, p1, p2, xv at t_{k+1} and the new v_prev = v_k. Pressures are scaled to MPa so that
   // the matrix is balanced (the eigenvalues do not depend on the scaling).
   const J* rows[6] = {&x.y, &x.v, &x.p1, &x.p2, &x.xv, &x0.v};

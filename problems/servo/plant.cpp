@@ -109,7 +109,7 @@ void PlantIntegrator::advance(PlantState& state, double u_V, long n_steps) const
   detail::X<double> x = to_x(state);
   if (k.ideal) x.xv = s;
   detail::Aux<double> a;
-  for (long i = 0; i < n_steps; ++i) st.step(x, s, a, static_cast<detail::X<double>*>(nullptr));
+  for (long i = 0; i < n_steps; ++i) st.step(x, s, a);
   state = from_x(x);
 }
 

@@ -221,8 +221,17 @@ struct Ros3Coeffs {
 /// Integration scheme of one step.
 enum class StepScheme { ros4, ros3, rk4 };
 
-/// One step of size h for a given kernel and scheme. The Rosenbrock steps also return their error
-/// estimate (the vector err, in state units).
+/// Weighted max norm of an error estimate: max_j |err_j| w_j on the value part (NaN counts as huge).
+template <class T>
+inline double weighted_norm(const X<T>& err, const double* w) {
+  const double e = std::max(std::max(std::max(std::fabs(value_of(err.y)) * w[0], std::fabs(value_of(err.v)) * w[1]),
+                                     std::max(std::fabs(value_of(err.p1)) * w[2], std::fabs(value_of(err.p2)) * w[3])),
+                            std::fabs(value_of(err.xv)) * w[4]);
+  return std::isnan(e) ? HUGE_VAL : e;
+}
+
+/// One step of size h for a given kernel and scheme. The Rosenbrock steps can also return the
+/// weighted norm of their error estimate (weights w per component, or none).
 struct Stepper {
   const Kernel* kp;         // the kernel (a pointer, so that a Stepper can be reassigned)
   StepScheme scheme;
@@ -253,7 +262,7 @@ struct Stepper {
 
   /// One ROS4 step; `a0` receives the auxiliaries of f(x0) (flows at the start of the step).
   template <class T, bool Estimate>
-  void ros4(X<T>& x, const T& s, Aux<T>& a0, X<T>* err) const {
+  double ros4(X<T>& x, const T& s, Aux<T>& a0, const double* w) const {
     using C = Ros4Coeffs;
     X<T> f1, f2, f3;
     Aux<T> a;
@@ -267,12 +276,16 @@ struct Stepper {
     const X<T> K4 = W.solve(f3, axpy(axpy(scale(c41, K1), c42, K2), c43, K3));
     const X<T> S = axpy(axpy(axpy(x, C::m1, K1), C::m2, K2), C::m3, K3);
     x = axpy(S, C::m4, K4);
-    if constexpr (Estimate) *err = axpy(axpy(axpy(scale(C::e1, K1), C::e2, K2), C::e3, K3), C::e4, K4);
+    if constexpr (Estimate) {
+      return weighted_norm(axpy(axpy(axpy(scale(C::e1, K1), C::e2, K2), C::e3, K3), C::e4, K4), w);
+    } else {
+      return 0.0;
+    }
   }
 
   /// One ROS3 step (see Ros3Coeffs).
   template <class T, bool Estimate>
-  void ros3(X<T>& x, const T& s, Aux<T>& a0, X<T>* err) const {
+  double ros3(X<T>& x, const T& s, Aux<T>& a0, const double* w) const {
     using C = Ros3Coeffs;
     X<T> f1, f2;
     Aux<T> a;
@@ -284,7 +297,11 @@ struct Stepper {
     const X<T> K3 = W.solve(f2, axpy(scale(c31, K1), c32, K2));
     const X<T> S = axpy(axpy(x, C::m1, K1), C::m2, K2);
     x = axpy(S, C::m3, K3);
-    if constexpr (Estimate) *err = axpy(axpy(scale(C::e1, K1), C::e2, K2), C::e3, K3);
+    if constexpr (Estimate) {
+      return weighted_norm(axpy(axpy(scale(C::e1, K1), C::e2, K2), C::e3, K3), w);
+    } else {
+      return 0.0;
+    }
   }
 
   /// One classical RK4 step (no error estimate).
@@ -304,28 +321,20 @@ struct Stepper {
     x.xv += w * (k1.xv + 2.0 * (k2.xv + k3.xv) + k4.xv);
   }
 
-  /// One step of the scheme; err (may be null) receives the Rosenbrock error estimate.
+  /// One step of the scheme; returns the weighted norm of the Rosenbrock error estimate when w is given
+  /// (five weights, one per state component), else 0 (and always 0 for rk4).
   template <class T>
-  void step(X<T>& x, const T& s, Aux<T>& a0, X<T>* err) const {
+  double step(X<T>& x, const T& s, Aux<T>& a0, const double* w = nullptr) const {
     switch (scheme) {
       case StepScheme::ros4:
-        if (err) {
-          ros4<T, true>(x, s, a0, err);
-        } else {
-          ros4<T, false>(x, s, a0, nullptr);
-        }
-        return;
+        return w ? ros4<T, true>(x, s, a0, w) : ros4<T, false>(x, s, a0, nullptr);
       case StepScheme::ros3:
-        if (err) {
-          ros3<T, true>(x, s, a0, err);
-        } else {
-          ros3<T, false>(x, s, a0, nullptr);
-        }
-        return;
+        return w ? ros3<T, true>(x, s, a0, w) : ros3<T, false>(x, s, a0, nullptr);
       case StepScheme::rk4:
         rk4(x, s, a0);
-        return;
+        return 0.0;
     }
+    return 0.0;
   }
 };
 

@@ -96,7 +96,19 @@ SampledReference SampledReference::of(const traj::Trajectory& reference, double 
   const double nearest = std::round(periods);
   const auto N = static_cast<std::int64_t>(std::fabs(periods - nearest) < 1e-6 ? nearest : std::floor(periods));
   s.samples.reserve(static_cast<std::size_t>(N + 1));
-  for (std::int64_t k = 0; k <= N; ++k) s.samples.push_back(reference.at(static_cast<double>(k) * Ts));
+  double vmax = -HUGE_VAL, vmin = HUGE_VAL;
+  for (std::int64_t k = 0; k <= N; ++k) {
+    s.samples.push_back(reference.at(static_cast<double>(k) * Ts));
+    const double v = s.samples.back().v_ms;
+    if (v > vmax) {
+      vmax = v;
+      s.k_fastest_up = k;
+    }
+    if (v < vmin) {
+      vmin = v;
+      s.k_fastest_down = k;
+    }
+  }
   return s;
 }
 
@@ -194,18 +206,8 @@ RunPlan plan_run(const PlantParams& plant, const ControllerParams& ctrl, const G
 
 Capture peak_speed_samples(const SampledReference& reference) {
   Capture c;
-  double vmax = -HUGE_VAL, vmin = HUGE_VAL;
-  for (std::size_t k = 0; k < reference.samples.size(); ++k) {
-    const double v = reference.samples[k].v_ms;
-    if (v > vmax) {
-      vmax = v;
-      c.k[0] = static_cast<std::int64_t>(k);
-    }
-    if (v < vmin) {
-      vmin = v;
-      c.k[1] = static_cast<std::int64_t>(k);
-    }
-  }
+  c.k[0] = reference.k_fastest_up;
+  c.k[1] = reference.k_fastest_down;
   return c;
 }
 

@@ -139,6 +139,8 @@ struct SampledReference {
   double Ts = 0.0;                      ///< sampling period [s]
   std::vector<traj::RefSample> samples; ///< N + 1 samples (empty when T / Ts is not usable)
   std::string problem;                  ///< why the trajectory could not be sampled (empty when it could)
+  std::int64_t k_fastest_up = -1;       ///< sample of the largest reference velocity
+  std::int64_t k_fastest_down = -1;     ///< sample of the smallest (most negative) reference velocity
 
   /// Samples `reference` at period Ts; never throws for bad numbers (see `problem`).
   static SampledReference of(const traj::Trajectory& reference, double Ts);
