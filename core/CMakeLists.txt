@@ -3,10 +3,12 @@ add_library(tunebench_core
   budget.cpp
   constraint_handling.cpp
   options.cpp
+  point_cache.cpp
   population_stopping.cpp
   problem.cpp
   seeding.cpp
   solver.cpp
+  start_point.cpp
 )
 target_include_directories(tunebench_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tunebench_core PUBLIC Eigen3::Eigen)

@@ -11,6 +11,7 @@ std::string_view to_string(StopReason reason) {
   switch (reason) {
     case StopReason::none: return "none";
     case StopReason::max_evaluations: return "max_evaluations";
+    case StopReason::max_evaluation_equivalents: return "max_evaluation_equivalents";
     case StopReason::max_time: return "max_time";
     case StopReason::target_reached: return "target_reached";
     case StopReason::population_cv: return "population_cv";
@@ -29,6 +30,10 @@ void Budget::validate() const {
   }
   if (!(max_seconds >= 0.0) || !std::isfinite(max_seconds)) {
     throw InputError("budget: max_seconds must be a finite value >= 0 (0 = unlimited), got " + std::to_string(max_seconds));
+  }
+  if (!(max_evaluation_equivalents >= 0.0) || !std::isfinite(max_evaluation_equivalents)) {
+    throw InputError("budget: max_evaluation_equivalents must be a finite value >= 0 (0 = unlimited), got " +
+                     std::to_string(max_evaluation_equivalents));
   }
   if (target && !std::isfinite(*target)) {
     throw InputError("budget: target must be finite");

@@ -14,6 +14,7 @@ class OptionBinder;
 enum class StopReason {
   none,              ///< not stopped (never in a finished Result)
   max_evaluations,   ///< Budget::max_evaluations objective evaluations were spent
+  max_evaluation_equivalents,  ///< Budget::max_evaluation_equivalents were spent (derivatives priced in)
   max_time,          ///< Budget::max_seconds of wall time elapsed
   target_reached,    ///< a feasible point with f <= Budget::target was found
   population_cv,     ///< population coefficient of variation fell below its threshold (paper criterion 1)
@@ -29,6 +30,9 @@ std::string_view to_string(StopReason reason);
 /// Limits that apply to any solver. Zero (or unset) means "no limit".
 struct Budget {
   std::int64_t max_evaluations = 0;  ///< objective evaluations (each also evaluates the constraints)
+  /// Evaluations plus derivative_cost * gradient evaluations (ProblemInfo::derivative_cost), so that
+  /// gradient and derivative-free solvers get the same cost; 0 = no limit.
+  double max_evaluation_equivalents = 0.0;
   double max_seconds = 0.0;          ///< wall time of the run [s]
   std::optional<double> target;      ///< stop once a feasible point has f <= target
 

@@ -183,6 +183,16 @@ const OptionBinder::Entry* OptionBinder::find(std::string_view key) const {
 
 bool OptionBinder::has(std::string_view key) const { return find(key) != nullptr; }
 
+void OptionBinder::omit_from_canonical_when(std::string_view key, std::string value) {
+  for (auto& e : entries_) {
+    if (e.key == key) {
+      e.omitted_value = std::move(value);
+      return;
+    }
+  }
+  throw std::logic_error(context_ + ": omit_from_canonical_when: no option '" + std::string(key) + "'");
+}
+
 std::string OptionBinder::valid_keys() const {
   std::vector<std::string> keys;
   for (const auto& e : entries_) keys.push_back(e.key);
@@ -218,8 +228,10 @@ std::string OptionBinder::canonical() const {
   std::string out;
   for (const auto& e : entries_) {
     if (e.is_preset) continue;  // presets only change other keys, which are listed themselves
+    const std::string value = e.get();
+    if (e.omitted_value && value == *e.omitted_value) continue;
     if (!out.empty()) out += ',';
-    out += e.key + "=" + e.get();
+    out += e.key + "=" + value;
   }
   return out;
 }

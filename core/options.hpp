@@ -65,6 +65,12 @@ class OptionBinder {
   void add_preset(std::string key, std::vector<std::string> choices, std::function<void(const std::string&)> apply,
                   std::string doc);
 
+  /// Spec stability: a key added after results were published with the other keys would change every
+  /// canonical spec, and with it every run seed (core/seeding.hpp). A key marked here appears in
+  /// canonical() only when its current text differs from `value` (its default), so older specs, seeds
+  /// and results stay valid. describe() and `tunebench list` still show it. Call after adding the key.
+  void omit_from_canonical_when(std::string_view key, std::string value);
+
   /// Sets one key from text. Throws InputError naming the key, the value and what is allowed.
   void set(std::string_view key, std::string_view value);
   /// Applies many keys: presets first, then the rest in the given order.
@@ -84,6 +90,7 @@ class OptionBinder {
     bool is_preset = false;
     std::function<void(std::string_view)> set;
     std::function<std::string()> get;
+    std::optional<std::string> omitted_value;  ///< see omit_from_canonical_when
   };
   const Entry* find(std::string_view key) const;
   std::string valid_keys() const;

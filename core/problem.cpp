@@ -44,6 +44,43 @@ void AnyModel::validate_info(const ProblemInfo& info) {
     throw InputError(who + ": known minimizer has the wrong dimension");
   }
   if (!(info.feasibility_tol >= 0.0)) throw InputError(who + ": feasibility_tol must be >= 0");
+  if (!info.x0.empty()) {
+    if (info.x0.size() != info.lower.size()) {
+      throw InputError(who + ": start point x0 has " + std::to_string(info.x0.size()) + " entries, dimension is " +
+                       std::to_string(info.lower.size()));
+    }
+    for (std::size_t i = 0; i < info.x0.size(); ++i) {
+      if (!(info.x0[i] >= info.lower[i] && info.x0[i] <= info.upper[i])) {
+        throw InputError(who + ": start point x0[" + std::to_string(i) + "] = " + num(info.x0[i]) +
+                         " is outside its bounds [" + num(info.lower[i]) + ", " + num(info.upper[i]) + "]");
+      }
+    }
+  }
+  if (!(info.derivative_cost >= 0.0) || !std::isfinite(info.derivative_cost)) {
+    throw InputError(who + ": derivative_cost must be finite and >= 0, got " + num(info.derivative_cost));
+  }
+}
+
+std::string_view to_string(FiniteDifferences fd) {
+  switch (fd) {
+    case FiniteDifferences::forward: return "forward";
+    case FiniteDifferences::central: return "central";
+  }
+  return "unknown";
+}
+
+FiniteDifferences parse_finite_differences(std::string_view text, std::string_view context) {
+  if (text == "forward") return FiniteDifferences::forward;
+  if (text == "central") return FiniteDifferences::central;
+  throw InputError(std::string(context) + ": finite differences '" + std::string(text) +
+                   "' are not allowed; allowed: forward, central");
+}
+
+bool all_finite(std::span<const double> v) {
+  for (double d : v) {
+    if (!std::isfinite(d)) return false;
+  }
+  return true;
 }
 
 double constraint_violation(const ProblemInfo& info, const Evaluation& e) {
@@ -74,9 +111,16 @@ double Problem::elapsed_seconds() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
+double Problem::evaluation_equivalents() const {
+  return static_cast<double>(evaluations_) + info().derivative_cost * static_cast<double>(gradient_evaluations_);
+}
+
 bool Problem::exhausted() const {
   if (target_hit_) return true;
   if (budget_.max_evaluations > 0 && evaluations_ >= budget_.max_evaluations) return true;
+  if (budget_.max_evaluation_equivalents > 0.0 && evaluation_equivalents() >= budget_.max_evaluation_equivalents) {
+    return true;
+  }
   if (budget_.max_seconds > 0.0 && elapsed_seconds() >= budget_.max_seconds) return true;
   return false;
 }
@@ -84,6 +128,9 @@ bool Problem::exhausted() const {
 void Problem::check_budget_before() {
   if (target_hit_) throw StopRun(StopReason::target_reached);
   if (budget_.max_evaluations > 0 && evaluations_ >= budget_.max_evaluations) throw StopRun(StopReason::max_evaluations);
+  if (budget_.max_evaluation_equivalents > 0.0 && evaluation_equivalents() >= budget_.max_evaluation_equivalents) {
+    throw StopRun(StopReason::max_evaluation_equivalents);
+  }
   if (budget_.max_seconds > 0.0 && elapsed_seconds() >= budget_.max_seconds) throw StopRun(StopReason::max_time);
 }
 
@@ -110,11 +157,10 @@ void Problem::check_point(std::span<const double> x, const char* what) const {
   }
 }
 
-const EvalRecord& Problem::evaluate(std::span<const double> x) {
-  check_point(x, "evaluate");
-  check_budget_before();
+EvalRecord& Problem::begin_record(std::span<const double> x) {
   const ProblemInfo& in = info();
-
+  last_complete_ = false;
+  last_r_valid_ = false;
   EvalRecord& rec = last_;
   rec.x.assign(x.begin(), x.end());
   rec.eval.f = std::numeric_limits<double>::quiet_NaN();
@@ -124,9 +170,15 @@ const EvalRecord& Problem::evaluate(std::span<const double> x) {
   rec.eval.failed = false;
   rec.eval.diverged = false;
   rec.eval.failure_reason.clear();
-  model_.evaluate(x, rec.eval);
+  return rec;
+}
+
+const EvalRecord& Problem::finish_record(Pass pass, std::span<const double> r) {
+  const ProblemInfo& in = info();
+  EvalRecord& rec = last_;
   ++evaluations_;
   if (in.n_constraints() > 0) ++constraint_evaluations_;
+  if (pass == Pass::derivatives) ++gradient_evaluations_;
   rec.index = evaluations_;
 
   if (rec.eval.c.size() != in.n_constraints()) {
@@ -150,16 +202,28 @@ const EvalRecord& Problem::evaluate(std::span<const double> x) {
         }
       }
     }
+    for (std::size_t k = 0; k < r.size() && !rec.eval.failed; ++k) {
+      if (!std::isfinite(r[k])) {
+        rec.eval.failed = true;
+        rec.eval.failure_reason = "non-finite residual " + std::to_string(k);
+      }
+    }
+  }
+  if (pass == Pass::residuals || (pass == Pass::derivatives && !r.empty())) {
+    last_r_.assign(r.begin(), r.end());
+    last_r_valid_ = true;
   }
   if (rec.eval.diverged) ++diverged_evaluations_;
   if (rec.eval.failed) {
     ++failed_evaluations_;
     rec.violation = std::numeric_limits<double>::infinity();
     rec.feasible = false;
+    last_complete_ = true;
     return rec;
   }
   rec.violation = constraint_violation(in, rec.eval);
   rec.feasible = rec.violation <= in.feasibility_tol;
+  last_complete_ = true;
 
   if (!has_best_ || better(rec, best_)) {
     best_ = rec;
@@ -172,28 +236,185 @@ const EvalRecord& Problem::evaluate(std::span<const double> x) {
   return rec;
 }
 
-void Problem::gradient(std::span<const double> x, std::span<double> g) {
-  check_point(x, "gradient");
-  if (g.size() != dim()) {
-    throw std::invalid_argument("gradient on problem '" + info().name + "': output has " + std::to_string(g.size()) +
-                                " entries, expected " + std::to_string(dim()));
-  }
+const EvalRecord& Problem::evaluate(std::span<const double> x) {
+  check_point(x, "evaluate");
   check_budget_before();
-  std::fill(g.begin(), g.end(), std::numeric_limits<double>::quiet_NaN());
-  model_.gradient(x, g);
-  ++gradient_evaluations_;
+  EvalRecord& rec = begin_record(x);
+  model_.evaluate(x, rec.eval);
+  return finish_record(Pass::value);
 }
 
-void Problem::residuals(std::span<const double> x, std::span<double> r) {
-  check_point(x, "residuals");
-  if (r.size() != info().n_residuals) {
-    throw std::invalid_argument("residuals on problem '" + info().name + "': output has " + std::to_string(r.size()) +
-                                " entries, expected " + std::to_string(info().n_residuals));
+namespace {
+
+void check_output(const ProblemInfo& in, const char* what, const char* name, std::size_t got, std::size_t expected,
+                  bool may_be_empty) {
+  if (got == expected || (may_be_empty && got == 0)) return;
+  throw std::invalid_argument(std::string(what) + " on problem '" + in.name + "': " + name + " has " +
+                              std::to_string(got) + " entries, expected " + std::to_string(expected));
+}
+
+bool same_point(std::span<const double> a, std::span<const double> b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin());
+}
+
+/// One finite-difference stencil along coordinate i: the values x_i takes (inside [lo, hi]) and the
+/// weights with f'(x_i) ~ base_weight f(x) + sum_k weights[k] f(x with x_i = points[k]).
+struct Stencil {
+  double base_weight = 0.0;
+  double points[2] = {0.0, 0.0};
+  double weights[2] = {0.0, 0.0};
+  int n = 0;
+};
+
+Stencil make_stencil(double xi, double lo, double hi, FiniteDifferences fd) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  Stencil s;
+  if (fd == FiniteDifferences::forward) {
+    const double h = std::sqrt(eps) * std::max(1.0, std::abs(xi));
+    double xp = xi + h;
+    if (xp > hi) xp = xi - h;                          // backward at the upper bound
+    if (xp < lo) xp = (hi - xi >= xi - lo) ? hi : lo;  // box narrower than h: the farther bound
+    const double step = xp - xi;                       // the step actually taken
+    s.n = 1;
+    s.points[0] = xp;
+    s.weights[0] = 1.0 / step;
+    s.base_weight = -1.0 / step;
+    return s;
   }
-  check_budget_before();
-  std::fill(r.begin(), r.end(), std::numeric_limits<double>::quiet_NaN());
-  model_.residuals(x, r);
-  ++evaluations_;
+  const double h = std::cbrt(eps) * std::max(1.0, std::abs(xi));
+  if (xi - h >= lo && xi + h <= hi) {
+    const double xp = xi + h, xm = xi - h;
+    s.n = 2;
+    s.points[0] = xp;
+    s.points[1] = xm;
+    s.weights[0] = 1.0 / (xp - xm);
+    s.weights[1] = -1.0 / (xp - xm);
+    return s;
+  }
+  // One-sided second-order formula toward the interior, on the nodes 0, h1, h2 (exact for quadratics):
+  //   f'(0) ~ -(h1 + h2)/(h1 h2) f0 + h2/(h1 (h2 - h1)) f1 - h1/(h2 (h2 - h1)) f2.
+  const double dir = (hi - xi >= xi - lo) ? 1.0 : -1.0;
+  const double room = dir > 0 ? hi - xi : xi - lo;
+  const double hh = std::min(h, 0.5 * room);
+  const double x1 = std::clamp(xi + dir * hh, lo, hi), x2 = std::clamp(xi + 2.0 * dir * hh, lo, hi);
+  const double h1 = x1 - xi, h2 = x2 - xi;
+  s.n = 2;
+  s.points[0] = x1;
+  s.points[1] = x2;
+  s.base_weight = -(h1 + h2) / (h1 * h2);
+  s.weights[0] = h2 / (h1 * (h2 - h1));
+  s.weights[1] = -h1 / (h2 * (h2 - h1));
+  return s;
+}
+
+}  // namespace
+
+const EvalRecord& Problem::evaluate_with_derivatives(std::span<const double> x, std::span<double> grad_f,
+                                                     std::span<double> jac_c, FiniteDifferences fd) {
+  const ProblemInfo& in = info();
+  check_point(x, "evaluate_with_derivatives");
+  check_output(in, "evaluate_with_derivatives", "grad_f", grad_f.size(), in.dim(), false);
+  check_output(in, "evaluate_with_derivatives", "jac_c", jac_c.size(), in.n_constraints() * in.dim(),
+               in.n_constraints() == 0);
+  if (model_.has_derivatives()) {
+    check_budget_before();
+    std::fill(grad_f.begin(), grad_f.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(jac_c.begin(), jac_c.end(), std::numeric_limits<double>::quiet_NaN());
+    EvalRecord& rec = begin_record(x);
+    model_.evaluate_with_derivatives(x, rec.eval, grad_f, jac_c);
+    return finish_record(Pass::derivatives);
+  }
+  finite_difference_gradient(x, grad_f, jac_c, fd);
+  return base_;
+}
+
+void Problem::finite_difference_gradient(std::span<const double> x, std::span<double> grad_f,
+                                         std::span<double> jac_c, FiniteDifferences fd) {
+  const ProblemInfo& in = info();
+  const std::size_t n = in.dim(), m = in.n_constraints();
+  if (!(last_complete_ && same_point(last_.x, x))) evaluate(x);
+  base_ = last_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::fill(grad_f.begin(), grad_f.end(), nan);
+  std::fill(jac_c.begin(), jac_c.end(), nan);
+  if (base_.eval.failed) return;
+  std::vector<double> xp(x.begin(), x.end());
+  std::vector<double> acc_c(m);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Stencil st = make_stencil(x[i], in.lower[i], in.upper[i], fd);
+    double acc_f = st.base_weight * base_.eval.f;
+    for (std::size_t k = 0; k < m; ++k) acc_c[k] = st.base_weight * base_.eval.c[k];
+    bool ok = true;
+    for (int j = 0; j < st.n; ++j) {
+      xp[i] = st.points[j];
+      const EvalRecord& e = evaluate(xp);
+      if (e.eval.failed) {
+        ok = false;
+        continue;
+      }
+      acc_f += st.weights[j] * e.eval.f;
+      for (std::size_t k = 0; k < m; ++k) acc_c[k] += st.weights[j] * e.eval.c[k];
+    }
+    xp[i] = x[i];
+    grad_f[i] = ok ? acc_f : nan;
+    if (!jac_c.empty()) {
+      for (std::size_t k = 0; k < m; ++k) jac_c[k * n + i] = ok ? acc_c[k] : nan;
+    }
+  }
+  ++finite_difference_gradients_;
+}
+
+const EvalRecord& Problem::evaluate_residuals(std::span<const double> x, std::span<double> r,
+                                              std::span<double> jac_r, FiniteDifferences fd) {
+  const ProblemInfo& in = info();
+  check_point(x, "evaluate_residuals");
+  if (!model_.has_residuals()) throw std::logic_error("problem '" + in.name + "' has no residual form");
+  check_output(in, "evaluate_residuals", "r", r.size(), in.n_residuals, false);
+  check_output(in, "evaluate_residuals", "jac_r", jac_r.size(), in.n_residuals * in.dim(), true);
+  const bool want_jacobian = !jac_r.empty();
+  if (!want_jacobian || model_.has_derivatives()) {
+    check_budget_before();
+    std::fill(r.begin(), r.end(), std::numeric_limits<double>::quiet_NaN());
+    std::fill(jac_r.begin(), jac_r.end(), std::numeric_limits<double>::quiet_NaN());
+    EvalRecord& rec = begin_record(x);
+    model_.evaluate_residuals(x, rec.eval, r, jac_r);
+    return finish_record(want_jacobian ? Pass::derivatives : Pass::residuals, r);
+  }
+  if (last_complete_ && last_r_valid_ && same_point(last_.x, x)) {
+    std::copy(last_r_.begin(), last_r_.end(), r.begin());
+  } else {
+    evaluate_residuals(x, r, {}, fd);
+  }
+  base_ = last_;
+  finite_difference_residual_jacobian(x, r, jac_r, fd);
+  return base_;
+}
+
+void Problem::finite_difference_residual_jacobian(std::span<const double> x, std::span<const double> r0,
+                                                  std::span<double> jac_r, FiniteDifferences fd) {
+  const ProblemInfo& in = info();
+  const std::size_t n = in.dim(), m = in.n_residuals;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::fill(jac_r.begin(), jac_r.end(), nan);
+  if (base_.eval.failed) return;
+  std::vector<double> xp(x.begin(), x.end()), rp(m), acc(m);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Stencil st = make_stencil(x[i], in.lower[i], in.upper[i], fd);
+    for (std::size_t k = 0; k < m; ++k) acc[k] = st.base_weight * r0[k];
+    bool ok = true;
+    for (int j = 0; j < st.n; ++j) {
+      xp[i] = st.points[j];
+      const EvalRecord& e = evaluate_residuals(xp, rp, {}, fd);
+      if (e.eval.failed) {
+        ok = false;
+        continue;
+      }
+      for (std::size_t k = 0; k < m; ++k) acc[k] += st.weights[j] * rp[k];
+    }
+    xp[i] = x[i];
+    for (std::size_t k = 0; k < m; ++k) jac_r[k * n + i] = ok ? acc[k] : nan;
+  }
+  ++finite_difference_gradients_;
 }
 
 }  // namespace tb

@@ -42,10 +42,20 @@ class AnyModel {
   explicit operator bool() const { return impl_ != nullptr; }
   const ProblemInfo& info() const { return impl_->info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const { impl_->evaluate(x, out); }
-  bool has_gradient() const { return impl_->has_gradient(); }
-  void gradient(std::span<const double> x, std::span<double> g) const { impl_->gradient(x, g); }
+  /// The model has evaluate_with_derivatives (HasDerivatives).
+  bool has_derivatives() const { return impl_->has_derivatives(); }
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                 std::span<double> jac_c) const {
+    impl_->evaluate_with_derivatives(x, out, grad_f, jac_c);
+  }
+  /// The model has the sum-of-squares form (HasResiduals).
   bool has_residuals() const { return impl_->has_residuals(); }
-  void residuals(std::span<const double> x, std::span<double> r) const { impl_->residuals(x, r); }
+  /// The residual Jacobian comes from the model (it has both forms), not from finite differences.
+  bool has_residual_jacobian() const { return has_residuals() && has_derivatives(); }
+  void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                          std::span<double> jac_r) const {
+    impl_->evaluate_residuals(x, out, r, jac_r);
+  }
   bool has_repair() const { return impl_->has_repair(); }
   void repair(std::span<double> x) const { impl_->repair(x); }
 
@@ -57,10 +67,12 @@ class AnyModel {
     explicit Concept(ProblemInfo info) : info_(std::move(info)) { validate_info(info_); }
     virtual ~Concept() = default;
     virtual void evaluate(std::span<const double> x, Evaluation& out) const = 0;
-    virtual bool has_gradient() const = 0;
-    virtual void gradient(std::span<const double> x, std::span<double> g) const = 0;
+    virtual bool has_derivatives() const = 0;
+    virtual void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                           std::span<double> jac_c) const = 0;
     virtual bool has_residuals() const = 0;
-    virtual void residuals(std::span<const double> x, std::span<double> r) const = 0;
+    virtual void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                                    std::span<double> jac_r) const = 0;
     virtual bool has_repair() const = 0;
     virtual void repair(std::span<double> x) const = 0;
     ProblemInfo info_;
@@ -69,18 +81,20 @@ class AnyModel {
   struct Impl final : Concept {
     explicit Impl(M m) : Concept(m.info()), model(std::move(m)) {}
     void evaluate(std::span<const double> x, Evaluation& out) const override { model.evaluate(x, out); }
-    bool has_gradient() const override { return HasGradient<M>; }
-    void gradient(std::span<const double> x, std::span<double> g) const override {
-      if constexpr (HasGradient<M>) {
-        model.gradient(x, g);
+    bool has_derivatives() const override { return HasDerivatives<M>; }
+    void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                   std::span<double> jac_c) const override {
+      if constexpr (HasDerivatives<M>) {
+        model.evaluate_with_derivatives(x, out, grad_f, jac_c);
       } else {
-        throw std::logic_error("problem '" + info_.name + "' has no gradient");
+        throw std::logic_error("problem '" + info_.name + "' has no derivatives");
       }
     }
     bool has_residuals() const override { return HasResiduals<M>; }
-    void residuals(std::span<const double> x, std::span<double> r) const override {
+    void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                            std::span<double> jac_r) const override {
       if constexpr (HasResiduals<M>) {
-        model.residuals(x, r);
+        model.evaluate_residuals(x, out, r, jac_r);
       } else {
         throw std::logic_error("problem '" + info_.name + "' has no residual form");
       }
@@ -93,6 +107,19 @@ class AnyModel {
   };
   std::shared_ptr<const Concept> impl_;
 };
+
+/// The finite-difference scheme of the handle's fallback for models without derivatives.
+///   forward: df/dx_i = (f(x + h_i e_i) - f(x)) / h_i,     h_i = sqrt(eps) max(1, |x_i|)   (n extra points)
+///   central: df/dx_i = (f(x + h_i e_i) - f(x - h_i e_i)) / (2 h_i), h_i = cbrt(eps) max(1, |x_i|) (2n)
+/// (eps = 2^-52; the steps of scipy.optimize.approx_derivative, after Nocedal & Wright, Numerical
+/// Optimization, 2nd ed., sec. 8.1). Steps never leave the box: a forward step that would cross the
+/// upper bound is taken backward; a central pair that does not fit becomes the one-sided second-order
+/// formula (-3 f(x) + 4 f(x + h) - f(x + 2h)) / (2h) toward the interior. The step actually used is
+/// (x + h) - x, so that rounding of x + h does not bias the quotient.
+enum class FiniteDifferences { forward, central };
+std::string_view to_string(FiniteDifferences fd);
+/// "forward" or "central"; InputError naming `context` and the allowed values otherwise.
+FiniteDifferences parse_finite_differences(std::string_view text, std::string_view context);
 
 /// Constraint violation of an evaluation: the largest of |h_i| over the equalities and max(0, g_j)
 /// over the inequalities (l-infinity norm; chosen so that the feasibility tolerance reads in the
@@ -137,10 +164,28 @@ class Problem {
   /// (std::invalid_argument otherwise: a solver bug, not a user error). Throws StopRun before
   /// evaluating when the budget is spent, and after the evaluation that reaches the target.
   const EvalRecord& evaluate(std::span<const double> x);
-  /// Exact gradient of the objective (counted separately). Requires model().has_gradient().
-  void gradient(std::span<const double> x, std::span<double> g);
-  /// Residual vector r (size info().n_residuals) of the sum-of-squares form; counted as an evaluation.
-  void residuals(std::span<const double> x, std::span<double> r);
+
+  /// Value, objective gradient (dim() entries) and constraint Jacobian (n_constraints() x dim(),
+  /// row-major) at x. With model derivatives: one pass, counted as one objective evaluation and one
+  /// gradient evaluation, and recorded (best point, trace, failures, diverged count, target, observer)
+  /// exactly as evaluate() records it. Without: the finite-difference fallback `fd` (see
+  /// FiniteDifferences), every point of it an evaluate() (counted, budgeted, recorded); its base value
+  /// is the most recent evaluation when that was at the same x (bitwise), so asking for derivatives
+  /// after the value costs only the perturbed points. jac_c may be empty when there are no
+  /// constraints. The derivative outputs may hold non-finite entries (a failed point, a model that
+  /// gave them): callers check (all_finite). Returns the record of x itself, valid until the next call.
+  const EvalRecord& evaluate_with_derivatives(std::span<const double> x, std::span<double> grad_f,
+                                              std::span<double> jac_c,
+                                              FiniteDifferences fd = FiniteDifferences::forward);
+
+  /// The sum-of-squares form at x (requires model().has_residuals()): r (info().n_residuals entries)
+  /// and, when jac_r is non-empty, its Jacobian (n_residuals x dim(), row-major), from the model when
+  /// it has derivatives (one pass: one evaluation + one gradient evaluation) or else by finite
+  /// differences of the residuals (`fd`, counted as evaluations). Recorded exactly as evaluate(); a
+  /// non-finite residual makes the evaluation failed. Returns the record of x, valid until the next call.
+  const EvalRecord& evaluate_residuals(std::span<const double> x, std::span<double> r, std::span<double> jac_r = {},
+                                       FiniteDifferences fd = FiniteDifferences::forward);
+
   /// Applies the model's repair hook, if any (not counted: it evaluates nothing).
   void repair(std::span<double> x) const { model_.repair(x); }
 
@@ -149,7 +194,12 @@ class Problem {
 
   std::int64_t evaluations() const { return evaluations_; }
   std::int64_t constraint_evaluations() const { return constraint_evaluations_; }
+  /// Model derivative passes (evaluate_with_derivatives, or residuals with their model Jacobian).
   std::int64_t gradient_evaluations() const { return gradient_evaluations_; }
+  /// Gradients or Jacobians formed by finite differences (their points are counted in evaluations()).
+  std::int64_t finite_difference_gradients() const { return finite_difference_gradients_; }
+  /// evaluations() + info().derivative_cost * gradient_evaluations(): the cost in evaluate() calls.
+  double evaluation_equivalents() const;
   std::int64_t failed_evaluations() const { return failed_evaluations_; }
   /// Evaluations whose simulation diverged (Evaluation::diverged; not counted as failed).
   std::int64_t diverged_evaluations() const { return diverged_evaluations_; }
@@ -163,8 +213,17 @@ class Problem {
   const EvalRecord& last() const { return last_; }
 
  private:
+  enum class Pass { value, derivatives, residuals };
   void check_point(std::span<const double> x, const char* what) const;
   void check_budget_before();
+  /// Clears last_ for a new evaluation at x (outputs pre-filled with NaN).
+  EvalRecord& begin_record(std::span<const double> x);
+  /// Counts, validates and records last_ after the model filled it (the common part of every pass).
+  const EvalRecord& finish_record(Pass pass, std::span<const double> r = {});
+  void finite_difference_gradient(std::span<const double> x, std::span<double> grad_f, std::span<double> jac_c,
+                                  FiniteDifferences fd);
+  void finite_difference_residual_jacobian(std::span<const double> x, std::span<const double> r0,
+                                           std::span<double> jac_r, FiniteDifferences fd);
 
   AnyModel model_;
   Budget budget_;
@@ -173,13 +232,21 @@ class Problem {
   std::int64_t evaluations_ = 0;
   std::int64_t constraint_evaluations_ = 0;
   std::int64_t gradient_evaluations_ = 0;
+  std::int64_t finite_difference_gradients_ = 0;
   std::int64_t failed_evaluations_ = 0;
   std::int64_t diverged_evaluations_ = 0;
   bool has_best_ = false;
   bool target_hit_ = false;
   EvalRecord best_;
   EvalRecord last_;
+  bool last_complete_ = false;      ///< last_ is a fully recorded evaluation of last_.x (reusable as an FD base)
+  std::vector<double> last_r_;      ///< residuals of last_ when it was a residual pass
+  bool last_r_valid_ = false;
+  EvalRecord base_;                 ///< the record of x during a finite-difference pass
   std::vector<TracePoint> trace_;
 };
+
+/// True when every entry is finite (adapters check derivative outputs with it).
+bool all_finite(std::span<const double> v);
 
 }  // namespace tb

@@ -2,16 +2,22 @@
 // What a problem author writes: a small model type checked by the ProblemModel concept.
 //
 //   struct MyModel {
-//     tb::ProblemInfo info() const;                                   // required
+//     tb::ProblemInfo info() const;                                          // required
 //     void evaluate(std::span<const double> x, tb::Evaluation& out) const;  // required
-//     void gradient(std::span<const double> x, std::span<double> g) const;  // optional
-//     void residuals(std::span<const double> x, std::span<double> r) const; // optional
+//     void evaluate_with_derivatives(std::span<const double> x, tb::Evaluation& out,
+//                                    std::span<double> grad_f, std::span<double> jac_c) const;  // optional
+//     void evaluate_residuals(std::span<const double> x, tb::Evaluation& out,
+//                             std::span<double> r, std::span<double> jac_r) const;            // optional
+//     void repair(std::span<double> x) const;                                // optional
 //   };
 //
 // evaluate() computes everything a point has in one call: the objective, the constraint values and
 // the named metrics, because for simulation-based problems they all come from one expensive run
-// (Ceres calls this an evaluation callback). Solvers never see a model; they see tb::Problem, the
-// per-run handle that counts, checks, enforces the budget and records the trace.
+// (Ceres calls this an evaluation callback). The two optional evaluation members are the same pass
+// with more outputs: they fill `out` with exactly the values evaluate() gives (bit for bit), plus the
+// derivatives or the residuals. Solvers never see a model; they see tb::Problem, the per-run handle
+// that counts, checks, enforces the budget, records the trace and supplies finite differences for
+// models without derivatives.
 
 #include <concepts>
 #include <cstddef>
@@ -31,12 +37,22 @@ struct ProblemInfo {
   std::vector<std::string> variable_names;  ///< optional; empty means x0, x1, ...
   std::size_t n_eq = 0;                ///< equality constraints h(x) = 0, stored first in Evaluation::c
   std::size_t n_ineq = 0;              ///< inequality constraints g(x) <= 0, stored after the equalities
-  std::size_t n_residuals = 0;         ///< length of residuals() when the model has the sum-of-squares form
+  std::size_t n_residuals = 0;         ///< length of r in evaluate_residuals() (sum-of-squares form), else 0
   std::vector<std::string> metric_names;    ///< names of Evaluation::metrics, in order (units in the name)
   std::optional<double> known_optimum;      ///< best known objective value (published or analytic), if any
   std::vector<double> known_minimizer;      ///< a point that attains it, if known (may be empty)
   /// Tolerance on the constraint violation below which a point counts as feasible.
   double feasibility_tol = 1e-6;
+  /// The problem's own start point (`start=problem` of the local solvers, core/start_point.hpp): a
+  /// published or physically meaningful initial guess, inside the bounds. Empty: the problem has none.
+  std::vector<double> x0;
+  /// Extra cost of the derivatives, in evaluations: one evaluate_with_derivatives() costs
+  /// (1 + derivative_cost) evaluate() calls, i.e. derivative_cost = t(evaluate_with_derivatives) /
+  /// t(evaluate) - 1, measured by a Google Benchmark and stated (with its source) where the problem
+  /// sets it. A derivative pass is counted as one evaluation plus one gradient evaluation, so
+  /// Problem::evaluation_equivalents() = evaluations + derivative_cost * gradient_evaluations is the
+  /// cost in evaluate() calls. Only read when the model has derivatives (>= 0, finite).
+  double derivative_cost = 1.0;
 
   std::size_t dim() const { return lower.size(); }
   std::size_t n_constraints() const { return n_eq + n_ineq; }
@@ -63,14 +79,27 @@ concept ProblemModel = requires(const M& m, std::span<const double> x, Evaluatio
   { m.evaluate(x, out) };
 };
 
+/// Value, objective gradient and constraint Jacobian from one pass. `out` is filled exactly as
+/// evaluate() fills it (same values); grad_f has dim() entries; jac_c has n_constraints() x dim()
+/// entries, row-major (row i = constraint i, equalities first, as in Evaluation::c). Where the model
+/// is not differentiable (a max, an |.|, a kink) it returns one documented one-sided or active-branch
+/// derivative. A point the model cannot evaluate sets out.failed as evaluate() would; the derivative
+/// outputs are then undefined (the handle ignores them).
 template <class M>
-concept HasGradient = requires(const M& m, std::span<const double> x, std::span<double> g) {
-  { m.gradient(x, g) };
+concept HasDerivatives = requires(const M& m, std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                  std::span<double> jac_c) {
+  { m.evaluate_with_derivatives(x, out, grad_f, jac_c) };
 };
 
+/// The sum-of-squares form: `out` filled exactly as evaluate() fills it, r with n_residuals entries
+/// such that |r|^2 is a strictly increasing function of f (f itself, or f^2 for an RMS objective), and,
+/// when jac_r is non-empty, the residual Jacobian (n_residuals x dim, row-major). tb::Problem passes a
+/// non-empty jac_r only to models that also satisfy HasDerivatives; for the others it forms the
+/// Jacobian by finite differences of evaluate_residuals().
 template <class M>
-concept HasResiduals = requires(const M& m, std::span<const double> x, std::span<double> r) {
-  { m.residuals(x, r) };
+concept HasResiduals = requires(const M& m, std::span<const double> x, Evaluation& out, std::span<double> r,
+                                std::span<double> jac_r) {
+  { m.evaluate_residuals(x, out, r, jac_r) };
 };
 
 /// Optional repair hook used by the constraint-handling wrapper (core/constraint_handling.hpp):

@@ -21,16 +21,18 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
   const ProblemInfo& info = problem.info();
   const Capabilities caps = solver.capabilities();
   const std::string who = "solver '" + solver.spec() + "' on problem '" + info.name + "'";
-  if (caps.needs_gradient && !problem.model().has_gradient()) {
-    throw InputError(who + ": the solver needs a gradient and the problem has none");
+  const std::string hint = caps.refusal_hint.empty() ? "" : "; " + caps.refusal_hint;
+  if (caps.needs_model_derivatives && !problem.model().has_derivatives()) {
+    throw InputError(who + ": the solver needs the model's own derivatives (evaluate_with_derivatives) and the "
+                     "problem has none; it is not run on finite differences" + hint);
   }
   if (caps.needs_residuals && !problem.model().has_residuals()) {
-    throw InputError(who + ": the solver needs the least-squares (residual) form and the problem has none");
+    throw InputError(who + ": the solver needs the least-squares (residual) form and the problem has none" + hint);
   }
   const bool eq_ok = info.n_eq == 0 || caps.native_equality || caps.penalty_constraints;
   const bool ineq_ok = info.n_ineq == 0 || caps.native_inequality || caps.penalty_constraints;
   if (!eq_ok || !ineq_ok) {
-    throw InputError(who + ": the problem has constraints the solver cannot handle");
+    throw InputError(who + ": the problem has constraints the solver cannot handle" + hint);
   }
 
   Result r;
@@ -54,6 +56,8 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
   r.evaluations = problem.evaluations();
   r.constraint_evaluations = problem.constraint_evaluations();
   r.gradient_evaluations = problem.gradient_evaluations();
+  r.finite_difference_gradients = problem.finite_difference_gradients();
+  r.evaluation_equivalents = problem.evaluation_equivalents();
   r.failed_evaluations = problem.failed_evaluations();
   r.diverged_evaluations = problem.diverged_evaluations();
   r.trace = problem.trace();

@@ -12,13 +12,22 @@ namespace tb {
 
 /// What a solver needs and does; checked by tb::solve() before a run instead of letting a solver fail.
 struct Capabilities {
-  bool needs_gradient = false;        ///< calls Problem::gradient
-  bool needs_residuals = false;       ///< calls Problem::residuals (least-squares solvers)
+  /// Calls Problem::evaluate_with_derivatives; the handle's finite differences stand in for a model
+  /// without derivatives.
+  bool uses_derivatives = false;
+  /// Refuses finite differences: the model itself must have evaluate_with_derivatives (Ipopt).
+  bool needs_model_derivatives = false;
+  bool needs_residuals = false;       ///< calls Problem::evaluate_residuals (least-squares solvers)
   bool native_equality = false;       ///< handles equality constraints itself
   bool native_inequality = false;     ///< handles inequality constraints itself
   bool penalty_constraints = false;   ///< handles constraints through core/constraint_handling.hpp
   bool stochastic = false;            ///< uses RunContext::seed
   bool population_based = false;      ///< applies core/population_stopping.hpp
+  /// Its start point is drawn from RunContext::seed (start=random), so runs with other seeds start
+  /// elsewhere (what restarts need from a deterministic local solver).
+  bool random_start = false;
+  /// Appended to a refusal by tb::solve(), e.g. the list of problems a least-squares solver serves.
+  std::string refusal_hint;
 };
 
 /// Everything a run gets besides the problem: its seed (the only source of randomness allowed).
@@ -69,7 +78,11 @@ struct Result {
   std::vector<double> metrics;  ///< of the best point
   std::int64_t evaluations = 0;
   std::int64_t constraint_evaluations = 0;
-  std::int64_t gradient_evaluations = 0;
+  std::int64_t gradient_evaluations = 0;  ///< model derivative passes (Problem::gradient_evaluations)
+  std::int64_t finite_difference_gradients = 0;  ///< gradients formed by finite differences (points in evaluations)
+  /// evaluations + derivative_cost * gradient_evaluations (Problem::evaluation_equivalents), the cost at
+  /// which gradient and derivative-free solvers compare.
+  double evaluation_equivalents = 0.0;
   std::int64_t failed_evaluations = 0;   ///< evaluations with no usable value (bug, bad input)
   std::int64_t diverged_evaluations = 0; ///< evaluations whose simulation diverged (ranked, not failed)
   std::int64_t iterations = 0;

@@ -1,5 +1,6 @@
 #include "problems/classic/pressure_vessel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -73,6 +74,32 @@ void PressureVessel::evaluate(std::span<const double> x, Evaluation& out) const 
   out.metrics = {ts, th, volume};
   out.failed = false;
   out.failure_reason.clear();
+}
+
+}  // namespace tb::classic
+
+namespace tb::classic {
+
+void PressureVessel::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                               std::span<double> J) const {
+  evaluate(x, out);
+  if (g.size() != 4 || J.size() != 16) {
+    throw std::invalid_argument(info_.name + ": derivative outputs have the wrong size");
+  }
+  const double dts = options_.discrete ? 0.0 : 1.0;  // d(thickness used)/dx (see the header)
+  const double ts = thickness_used(x[0]), th = thickness_used(x[1]), r = x[2], l = x[3];
+  g[0] = (0.6224 * r * l + 2.0 * 3.1661 * ts * l + 2.0 * 19.84 * ts * r) * dts;
+  g[1] = 1.7781 * r * r * dts;
+  g[2] = 0.6224 * ts * l + 2.0 * 1.7781 * th * r + 19.84 * ts * ts;
+  g[3] = 0.6224 * ts * r + 3.1661 * ts * ts;
+  std::fill(J.begin(), J.end(), 0.0);
+  J[0 * 4 + 0] = -dts;
+  J[0 * 4 + 2] = 0.0193;
+  J[1 * 4 + 1] = -dts;
+  J[1 * 4 + 2] = 0.00954;
+  J[2 * 4 + 2] = -(2.0 * kPi * r * l + 4.0 * kPi * r * r) / kRequiredVolume_in3;
+  J[2 * 4 + 3] = -kPi * r * r / kRequiredVolume_in3;
+  J[3 * 4 + 3] = 1.0 / kMaxLength_in;
 }
 
 }  // namespace tb::classic

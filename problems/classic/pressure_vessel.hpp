@@ -54,6 +54,11 @@ class PressureVessel {
   /// head thickness used [in], inner volume [in^3]); the thicknesses differ from x1, x2 only in
   /// the discrete form.
   void evaluate(std::span<const double> x, Evaluation& out) const;
+  /// evaluate() with the exact gradient and the 4 x 4 constraint Jacobian. In the discrete form the
+  /// rounded thicknesses are piecewise constant in x1, x2: their derivative is 0 (exact between the
+  /// steps, undefined on them); gradient solvers are not meant for that form.
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                 std::span<double> jac_c) const;
   /// The thickness evaluate() uses for a variable value t [in]: t itself, or t rounded up to the
   /// next multiple of kThicknessStep_in when discrete.
   double thickness_used(double t_in) const;
@@ -66,6 +71,6 @@ class PressureVessel {
   ProblemInfo info_;
 };
 
-static_assert(ProblemModel<PressureVessel>);
+static_assert(ProblemModel<PressureVessel> && HasDerivatives<PressureVessel>);
 
 }  // namespace tb::classic

@@ -1,5 +1,6 @@
 #include "problems/classic/registration.hpp"
 
+#include "problems/classic/hs071.hpp"
 #include "problems/classic/pressure_vessel.hpp"
 #include "problems/classic/spring.hpp"
 #include "problems/classic/unconstrained_functions.hpp"
@@ -30,6 +31,8 @@ void register_problems(ProblemRegistry& registry) {
       "(discrete=true: 6059.714335)");
   add<Spring, SpringOptions>(
       registry, "spring", "tension/compression spring (Belegundu; Arora), 3 variables, 4 constraints; f* = 0.012665");
+  add<Hs071, Hs071Options>(registry, "hs071",
+                           "Hock-Schittkowski 71, 4 variables, 1 equality + 1 inequality; f* = 17.0140173");
 }
 
 }  // namespace tb::classic

@@ -6,8 +6,8 @@
 
 namespace tb::classic {
 
-/// Adds sphere, rosenbrock, rastrigin, ackley, griewank, schwefel, michalewicz, pressure_vessel and
-/// spring to `registry`. Throws std::logic_error if one of the names is already registered.
+/// Adds sphere, rosenbrock, rastrigin, ackley, griewank, schwefel, michalewicz, pressure_vessel,
+/// spring and hs071 to `registry`. Throws std::logic_error if one of the names is already registered.
 void register_problems(ProblemRegistry& registry);
 
 }  // namespace tb::classic

@@ -41,6 +41,9 @@ class Spring {
   ProblemInfo info() const { return info_; }
   /// out.f = (N + 2) D d^2, out.c = (g1, g2, g3, g4), no metrics.
   void evaluate(std::span<const double> x, Evaluation& out) const;
+  /// evaluate() with the exact gradient and the 4 x 3 constraint Jacobian.
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                 std::span<double> jac_c) const;
   const SpringOptions& options() const { return options_; }
 
  private:
@@ -48,6 +51,6 @@ class Spring {
   ProblemInfo info_;
 };
 
-static_assert(ProblemModel<Spring>);
+static_assert(ProblemModel<Spring> && HasDerivatives<Spring>);
 
 }  // namespace tb::classic

@@ -1,5 +1,6 @@
 #include "problems/classic/unconstrained_functions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -61,6 +62,7 @@ Sphere::Sphere(SphereOptions options) : options_(options) {
   options_.validate();
   info_ = box_info(canonical_spec("sphere", options_), options_.dim, -5.12, 5.12, 0.0,
                    std::vector<double>(static_cast<std::size_t>(options_.dim), 0.0));
+  info_.n_residuals = static_cast<std::size_t>(options_.dim);
 }
 
 double Sphere::value(std::span<const double> x) const {
@@ -72,10 +74,22 @@ double Sphere::value(std::span<const double> x) const {
 
 void Sphere::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Sphere::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Sphere::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                      std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   for (std::size_t i = 0; i < x.size(); ++i) g[i] = 2.0 * x[i];
+}
+
+void Sphere::evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                                std::span<double> jac_r) const {
+  fill(value(x), out);
+  if (r.size() != x.size()) throw std::invalid_argument(info_.name + ": r has the wrong size");
+  for (std::size_t i = 0; i < x.size(); ++i) r[i] = x[i];
+  if (jac_r.empty()) return;
+  if (jac_r.size() != x.size() * x.size()) throw std::invalid_argument(info_.name + ": jac_r has the wrong size");
+  std::fill(jac_r.begin(), jac_r.end(), 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) jac_r[i * x.size() + i] = 1.0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -88,6 +102,9 @@ Rosenbrock::Rosenbrock(RosenbrockOptions options) : options_(options) {
   options_.validate();
   info_ = box_info(canonical_spec("rosenbrock", options_), options_.dim, -5.0, 10.0, 0.0,
                    std::vector<double>(static_cast<std::size_t>(options_.dim), 1.0));
+  info_.n_residuals = 2 * static_cast<std::size_t>(options_.dim - 1);
+  info_.x0.resize(static_cast<std::size_t>(options_.dim));
+  for (std::size_t i = 0; i < info_.x0.size(); ++i) info_.x0[i] = (i % 2 == 0) ? -1.2 : 1.0;
 }
 
 double Rosenbrock::value(std::span<const double> x) const {
@@ -103,14 +120,34 @@ double Rosenbrock::value(std::span<const double> x) const {
 
 void Rosenbrock::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Rosenbrock::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Rosenbrock::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                          std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   for (double& gi : g) gi = 0.0;
   for (std::size_t i = 0; i + 1 < x.size(); ++i) {
     const double a = x[i + 1] - x[i] * x[i];
     g[i] += -400.0 * x[i] * a - 2.0 * (1.0 - x[i]);
     g[i + 1] += 200.0 * a;
+  }
+}
+
+void Rosenbrock::evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                                    std::span<double> jac_r) const {
+  fill(value(x), out);
+  const std::size_t n = x.size();
+  if (r.size() != info_.n_residuals) throw std::invalid_argument(info_.name + ": r has the wrong size");
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    r[2 * i] = 10.0 * (x[i + 1] - x[i] * x[i]);
+    r[2 * i + 1] = 1.0 - x[i];
+  }
+  if (jac_r.empty()) return;
+  if (jac_r.size() != info_.n_residuals * n) throw std::invalid_argument(info_.name + ": jac_r has the wrong size");
+  std::fill(jac_r.begin(), jac_r.end(), 0.0);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    jac_r[(2 * i) * n + i] = -20.0 * x[i];
+    jac_r[(2 * i) * n + i + 1] = 10.0;
+    jac_r[(2 * i + 1) * n + i] = -1.0;
   }
 }
 
@@ -138,8 +175,9 @@ double Rastrigin::value(std::span<const double> x) const {
 
 void Rastrigin::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Rastrigin::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Rastrigin::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                         std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   for (std::size_t i = 0; i < x.size(); ++i) g[i] = 2.0 * x[i] + 20.0 * kPi * std::sin(2.0 * kPi * x[i]);
 }
@@ -175,8 +213,9 @@ double Ackley::value(std::span<const double> x) const {
 
 void Ackley::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Ackley::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Ackley::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                      std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   const double d = static_cast<double>(x.size());
   double sq = 0.0;
@@ -218,8 +257,9 @@ double Griewank::value(std::span<const double> x) const {
 
 void Griewank::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Griewank::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Griewank::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                        std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   const std::size_t n = x.size();
   // prod_{j != i} cos(x_j / sqrt(j)) from prefix and suffix products (no division by a cosine
@@ -257,8 +297,9 @@ double Schwefel::value(std::span<const double> x) const {
 
 void Schwefel::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Schwefel::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Schwefel::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                        std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   // d/dt [t sin(sqrt|t|)] = sin(s) + t cos(s) sign(t) / (2 s) = sin(s) + s cos(s) / 2, s = sqrt|t|.
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -333,8 +374,9 @@ double Michalewicz::value(std::span<const double> x) const {
 
 void Michalewicz::evaluate(std::span<const double> x, Evaluation& out) const { fill(value(x), out); }
 
-void Michalewicz::gradient(std::span<const double> x, std::span<double> g) const {
-  check_size(info_, x.size(), "x");
+void Michalewicz::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                           std::span<double> /*jac_c: no constraints*/) const {
+  fill(value(x), out);
   check_size(info_, g.size(), "g");
   for (std::size_t k = 0; k < x.size(); ++k) {
     const double i = static_cast<double>(k + 1);

@@ -31,15 +31,20 @@ struct SphereOptions {
 };
 
 /// Sphere (De Jong 1975, F1): f(x) = sum_i x_i^2 on [-5.12, 5.12]^d.
-/// Minimum f = 0 at x = 0 (exact).
+/// Minimum f = 0 at x = 0 (exact). Residual form r_i = x_i (|r|^2 = f), Jacobian the identity.
 class Sphere {
  public:
   explicit Sphere(SphereOptions options = {});
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
   /// g_i = 2 x_i.
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
   /// The objective alone (what evaluate() stores in out.f).
+  /// evaluate() and r (d entries), with the Jacobian when jac_r is non-empty.
+  void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                          std::span<double> jac_r) const;
   double value(std::span<const double> x) const;
   const SphereOptions& options() const { return options_; }
 
@@ -58,13 +63,21 @@ struct RosenbrockOptions {
 
 /// Rosenbrock (1960), the chained form of De Jong's F2:
 ///   f(x) = sum_{i=1}^{d-1} [100 (x_{i+1} - x_i^2)^2 + (1 - x_i)^2]   on [-5, 10]^d.
-/// Minimum f = 0 at x = (1, ..., 1) (exact).
+/// Minimum f = 0 at x = (1, ..., 1) (exact). Residual form, 2(d-1) residuals:
+///   r_{2i} = 10 (x_{i+1} - x_i^2),  r_{2i+1} = 1 - x_i   (i = 0..d-2, 0-based), so |r|^2 = f.
+/// Start point x0 = (-1.2, 1, -1.2, 1, ...), the standard start of the extended Rosenbrock function
+/// (More, Garbow & Hillstrom 1981, ACM TOMS 7(1):17-41, problem 21).
 class Rosenbrock {
  public:
   explicit Rosenbrock(RosenbrockOptions options = {});
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
+  /// evaluate() and r (2(d-1) entries), with the Jacobian when jac_r is non-empty.
+  void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                          std::span<double> jac_r) const;
   double value(std::span<const double> x) const;
   const RosenbrockOptions& options() const { return options_; }
 
@@ -91,7 +104,9 @@ class Rastrigin {
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
   /// g_i = 2 x_i + 20 pi sin(2 pi x_i).
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
   double value(std::span<const double> x) const;
   const RastriginOptions& options() const { return options_; }
 
@@ -121,9 +136,11 @@ class Ackley {
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
   /// Exact gradient for x != 0. At x = 0 the first term has a cone point (near 0 it is
-  /// -a + a b |x| / sqrt(d)), so f is not differentiable there; gradient() returns 0, which is a
+  /// -a + a b |x| / sqrt(d)), so f is not differentiable there; the gradient returned is 0, which is a
   /// subgradient (the second term is smooth with zero gradient at 0).
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
   double value(std::span<const double> x) const;
   const AckleyOptions& options() const { return options_; }
 
@@ -148,7 +165,9 @@ class Griewank {
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
   /// g_i = x_i / 2000 + sin(x_i / sqrt(i)) / sqrt(i) * prod_{j != i} cos(x_j / sqrt(j)).
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
   double value(std::span<const double> x) const;
   const GriewankOptions& options() const { return options_; }
 
@@ -183,7 +202,9 @@ class Schwefel {
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
   /// g_i = -(sin(s_i) + s_i cos(s_i) / 2), s_i = sqrt|x_i| (continuous, and 0 at x_i = 0).
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
   double value(std::span<const double> x) const;
   const SchwefelOptions& options() const { return options_; }
 
@@ -212,7 +233,9 @@ class Michalewicz {
   void evaluate(std::span<const double> x, Evaluation& out) const;
   /// g_i = -[cos(x_i) S^{2m} + sin(x_i) 2m S^{2m-1} cos(theta) 2 i x_i / pi], theta = i x_i^2 / pi,
   /// S = sin(theta).
-  void gradient(std::span<const double> x, std::span<double> g) const;
+  /// evaluate() and the exact gradient g (no constraints: jac_c is empty).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> g,
+                                 std::span<double> jac_c) const;
   double value(std::span<const double> x) const;
   const MichalewiczOptions& options() const { return options_; }
 
@@ -221,12 +244,12 @@ class Michalewicz {
   ProblemInfo info_;
 };
 
-static_assert(ProblemModel<Sphere> && HasGradient<Sphere>);
-static_assert(ProblemModel<Rosenbrock> && HasGradient<Rosenbrock>);
-static_assert(ProblemModel<Rastrigin> && HasGradient<Rastrigin>);
-static_assert(ProblemModel<Ackley> && HasGradient<Ackley>);
-static_assert(ProblemModel<Griewank> && HasGradient<Griewank>);
-static_assert(ProblemModel<Schwefel> && HasGradient<Schwefel>);
-static_assert(ProblemModel<Michalewicz> && HasGradient<Michalewicz>);
+static_assert(ProblemModel<Sphere> && HasDerivatives<Sphere> && HasResiduals<Sphere>);
+static_assert(ProblemModel<Rosenbrock> && HasDerivatives<Rosenbrock> && HasResiduals<Rosenbrock>);
+static_assert(ProblemModel<Rastrigin> && HasDerivatives<Rastrigin>);
+static_assert(ProblemModel<Ackley> && HasDerivatives<Ackley>);
+static_assert(ProblemModel<Griewank> && HasDerivatives<Griewank>);
+static_assert(ProblemModel<Schwefel> && HasDerivatives<Schwefel>);
+static_assert(ProblemModel<Michalewicz> && HasDerivatives<Michalewicz>);
 
 }  // namespace tb::classic

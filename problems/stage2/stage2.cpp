@@ -59,8 +59,8 @@ servo::SimResult Stage2Model::simulate(std::span<const double> x, bool record_se
   return servo::simulate(options_.servo.plant, options_.servo.controller, g, *reference_, sim);
 }
 
-void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {
-  const servo::SimResult r = simulate(x, false);
+namespace {
+void fill_evaluation(const servo::SimResult& r, Evaluation& out) {
   out.metrics = {r.rms_error_m,  r.max_error_m, r.rms_u_V,   r.max_abs_u_V, r.max_flow_chamber1_m3s,
                  r.max_flow_chamber2_m3s, r.p1_min_Pa, r.p1_max_Pa, r.p2_min_Pa, r.p2_max_Pa};
   if (r.failed) {
@@ -71,13 +71,18 @@ void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {
   }
   out.f = r.rms_error_m;
 }
+}  // namespace
 
-void Stage2Model::residuals(std::span<const double> x, std::span<double> r) const {
+void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const { fill_evaluation(simulate(x, false), out); }
+
+void Stage2Model::evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                                     std::span<double> /*jac_r*/) const {
   const servo::SimResult sim = simulate(x, true);
+  fill_evaluation(sim, out);
   const double scale = 1.0 / std::sqrt(static_cast<double>(r.size()));
   const std::size_t n = std::min(r.size(), sim.series.e_m.size());
   for (std::size_t k = 0; k < n; ++k) r[k] = sim.series.e_m[k] * scale;
-  // Samples a failed simulation did not reach stay NaN: the handle's caller sees a failed evaluation.
+  // Samples a failed simulation did not reach stay NaN: the handle records a failed evaluation.
   for (std::size_t k = n; k < r.size(); ++k) r[k] = std::numeric_limits<double>::quiet_NaN();
 }
 

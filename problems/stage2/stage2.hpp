@@ -48,7 +48,10 @@ class Stage2Model {
   Stage2Model(Stage2Options options, std::shared_ptr<const traj::Trajectory> reference, std::string name);
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
-  void residuals(std::span<const double> x, std::span<double> r) const;
+  /// evaluate() and the residuals r (n_residuals entries). No Jacobian yet (jac_r is ignored: the model
+  /// has no derivatives, so tb::Problem forms it by finite differences).
+  void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                          std::span<double> jac_r) const;
   /// The full simulation at gains x (for reports and figures), with the per-sample series if asked.
   servo::SimResult simulate(std::span<const double> x, bool record_series) const;
   const traj::Trajectory& reference() const { return *reference_; }

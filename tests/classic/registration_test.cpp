@@ -16,7 +16,7 @@ TEST(ClassicRegistration, SpecsRoundTripThroughTheRegistry) {
   ProblemRegistry registry("problem");
   register_problems(registry);
   const std::vector<std::string> names = {"sphere",   "rosenbrock",  "rastrigin",       "ackley", "griewank",
-                                          "schwefel", "michalewicz", "pressure_vessel", "spring"};
+                                          "schwefel", "michalewicz", "pressure_vessel", "spring",   "hs071"};
   ASSERT_EQ(registry.entries().size(), names.size());
   for (const auto& n : names) {
     SCOPED_TRACE(n);
@@ -38,11 +38,16 @@ TEST(ClassicRegistration, SpecsRoundTripThroughTheRegistry) {
   EXPECT_THROW(registry.make("spring:dim=3"), InputError);
   EXPECT_THROW(register_problems(registry), std::logic_error);  // names are unique
 
-  // Gradients are visible through the type erasure for the smooth functions only.
-  EXPECT_TRUE(registry.make("ackley").has_gradient());
-  EXPECT_TRUE(registry.make("michalewicz").has_gradient());
-  EXPECT_FALSE(registry.make("pressure_vessel").has_gradient());
-  EXPECT_FALSE(registry.make("spring").has_gradient());
+  // Derivatives and residual forms are visible through the type erasure.
+  EXPECT_TRUE(registry.make("ackley").has_derivatives());
+  EXPECT_TRUE(registry.make("michalewicz").has_derivatives());
+  EXPECT_TRUE(registry.make("pressure_vessel").has_derivatives());
+  EXPECT_TRUE(registry.make("spring").has_derivatives());
+  EXPECT_TRUE(registry.make("hs071").has_derivatives());
+  EXPECT_TRUE(registry.make("sphere").has_residuals());
+  EXPECT_TRUE(registry.make("rosenbrock").has_residual_jacobian());
+  EXPECT_FALSE(registry.make("rastrigin").has_residuals());
+  EXPECT_FALSE(registry.make("spring").has_residuals());
 }
 
 }  // namespace

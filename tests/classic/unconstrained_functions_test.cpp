@@ -18,6 +18,17 @@
 namespace tb::classic {
 namespace {
 
+/// The gradient part of evaluate_with_derivatives (these problems have no constraints). Also checks
+/// that the value part equals evaluate() exactly.
+template <class M>
+void gradient(const M& m, std::span<const double> x, std::span<double> g) {
+  Evaluation with, plain;
+  m.evaluate_with_derivatives(x, with, g, {});
+  m.evaluate(x, plain);
+  EXPECT_EQ(with.f, plain.f);
+}
+
+
 constexpr double kPi = std::numbers::pi;
 constexpr double kE = std::numbers::e;
 
@@ -92,7 +103,7 @@ TEST(ClassicInfo, WrongSizesAreProgrammingErrors) {
   EXPECT_THROW(s.evaluate(x, e), std::invalid_argument);
   x.resize(3);
   g.resize(4);
-  EXPECT_THROW(s.gradient(x, g), std::invalid_argument);
+  EXPECT_THROW(gradient(s, x, g), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -182,7 +193,7 @@ void expect_optimum_consistent(const M& m, double f_tol, double g_tol) {
   EXPECT_NEAR(e.f, *info.known_optimum, f_tol);
   // All minimisers here are interior, so the gradient vanishes there.
   std::vector<double> g(info.dim());
-  m.gradient(info.known_minimizer, g);
+  gradient(m, info.known_minimizer, g);
   for (double gi : g) EXPECT_NEAR(gi, 0.0, g_tol);
 }
 
@@ -269,7 +280,7 @@ void expect_gradient_matches(const M& m, std::uint32_t seed, double rel_tol) {
       std::uniform_real_distribution<double> u(info.lower[i], info.upper[i]);
       x[i] = u(rng);
     }
-    m.gradient(x, g);
+    gradient(m, x, g);
     for (std::size_t i = 0; i < n; ++i) {
       // Central difference with a step relative to |x_i|: truncation h^2 f'''/6, rounding eps f / h.
       const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
@@ -305,23 +316,23 @@ TEST(ClassicGradients, MatchCentralDifferences) {
 TEST(ClassicGradients, NearOptimaAndSpecialPoints) {
   // Small offsets from the minimisers, where the gradients are small and cancellation would show.
   std::vector<double> g(3);
-  Rastrigin({.dim = 3}).gradient(std::vector<double>{1e-3, -1e-3, 2e-3}, g);
+  gradient(Rastrigin({.dim = 3}), std::vector<double>{1e-3, -1e-3, 2e-3}, g);
   for (int i = 0; i < 3; ++i) {
     const double x = (i == 2 ? 2e-3 : (i == 0 ? 1e-3 : -1e-3));
     EXPECT_NEAR(g[i], 2 * x + 20 * kPi * std::sin(2 * kPi * x), 1e-15);
   }
   // Ackley: 0 (a subgradient) at the cone point, finite and correct just off it.
-  Ackley({.dim = 3}).gradient(std::vector<double>{0.0, 0.0, 0.0}, g);
+  gradient(Ackley({.dim = 3}), std::vector<double>{0.0, 0.0, 0.0}, g);
   for (double gi : g) EXPECT_EQ(gi, 0.0);
   // Schwefel: the derivative of x sin(sqrt|x|) is continuous at 0 with value 0.
-  Schwefel({.dim = 3}).gradient(std::vector<double>{0.0, 1e-12, -1e-12}, g);
+  gradient(Schwefel({.dim = 3}), std::vector<double>{0.0, 1e-12, -1e-12}, g);
   for (double gi : g) EXPECT_NEAR(gi, 0.0, 1e-5);
   // Griewank at a zero of cos(x_1 / sqrt 1): the product over j != i is formed without dividing by
   // that cosine.
   const Griewank gw({.dim = 2});
   const std::vector<double> x = {kPi / 2, 1.0};
   g.assign(2, 0.0);
-  gw.gradient(x, g);
+  gradient(gw, x, g);
   EXPECT_NEAR(g[0], x[0] / 2000.0 + std::sin(x[0]) * std::cos(x[1] / std::sqrt(2.0)), 1e-15);
   EXPECT_NEAR(g[1], x[1] / 2000.0 + std::sin(x[1] / std::sqrt(2.0)) / std::sqrt(2.0) * std::cos(x[0]), 1e-15);
 }

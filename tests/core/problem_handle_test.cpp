@@ -27,7 +27,7 @@ struct Toy {
   }
 };
 static_assert(tb::ProblemModel<Toy>);
-static_assert(!tb::HasGradient<Toy>);
+static_assert(!tb::HasDerivatives<Toy>);
 
 struct BadBounds : Toy {
   double lo = 0, hi = 1;

@@ -38,7 +38,9 @@ TEST(Stage2, ResidualsSumOfSquaresIsTheSquaredObjective) {
   m.evaluate(x, e);
   std::vector<double> r(m.info().n_residuals);
   ASSERT_EQ(r.size(), 6001u);  // N + 1 samples of the 6 s cycle at Ts = 1 ms
-  m.residuals(x, r);
+  tb::Evaluation er;
+  m.evaluate_residuals(x, er, r, {});
+  EXPECT_EQ(er.f, e.f);  // the same pass as evaluate()
   double ss = 0.0;
   for (const double v : r) ss += v * v;
   EXPECT_NEAR(std::sqrt(ss), e.f, 1e-12 * e.f);
