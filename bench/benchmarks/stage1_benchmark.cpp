@@ -1,6 +1,7 @@
 // One stage-1 evaluation (servo.stage1): TCH spline build from h (22x22 solve), conversion to the
 // power basis, and every metric (1 ms constraint grid, 0.1 s paper grid, exact RMS), at the typical
 // point h = 6/17 (uniform). Sub-steps are timed separately to show where the time goes.
+// Also one derivative pass, and the epigraph form.
 // Run: build/bench/benchmarks/stage1_benchmark --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
@@ -15,6 +16,12 @@ namespace {
 
 const std::vector<double> kUniformH(17, 6.0 / 17.0);
 
+tb::traj::Stage1Settings epigraph_settings() {
+  tb::traj::Stage1Settings s;
+  s.form = "epigraph";
+  return s;
+}
+
 // The full model evaluation as a solver sees it.
 void BM_Stage1Evaluate(benchmark::State& state) {
   const tb::traj::Stage1Model model;
@@ -26,6 +33,48 @@ void BM_Stage1Evaluate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Stage1Evaluate)->Unit(benchmark::kMicrosecond);
+
+// One derivative pass (values, gradient and the 5 x 17 constraint Jacobian by ceres::Jet forward mode).
+// derivative_cost of servo.stage1 = this / BM_Stage1Evaluate - 1 (ProblemInfo::derivative_cost).
+void BM_Stage1EvaluateWithDerivatives(benchmark::State& state) {
+  const tb::traj::Stage1Model model;
+  tb::Evaluation out;
+  std::vector<double> g(17), jac(5 * 17);
+  for (auto _ : state) {
+    model.evaluate_with_derivatives(kUniformH, out, g, jac);
+    benchmark::DoNotOptimize(g.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Stage1EvaluateWithDerivatives)->Unit(benchmark::kMicrosecond);
+
+// The epigraph form (servo.stage1:form=epigraph): 18 variables, 5 + 2 x 61 constraints.
+std::vector<double> epigraph_x0() { return tb::traj::Stage1Model(epigraph_settings()).info().x0; }
+void BM_Stage1EpigraphEvaluate(benchmark::State& state) {
+  const tb::traj::Stage1Model model(epigraph_settings());
+  const std::vector<double> x = epigraph_x0();
+  tb::Evaluation out;
+  for (auto _ : state) {
+    model.evaluate(x, out);
+    benchmark::DoNotOptimize(out.c.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Stage1EpigraphEvaluate)->Unit(benchmark::kMicrosecond);
+
+void BM_Stage1EpigraphEvaluateWithDerivatives(benchmark::State& state) {
+  const tb::traj::Stage1Model model(epigraph_settings());
+  const tb::ProblemInfo info = model.info();
+  const std::vector<double> x = info.x0;
+  tb::Evaluation out;
+  std::vector<double> g(info.dim()), jac(info.n_constraints() * info.dim());
+  for (auto _ : state) {
+    model.evaluate_with_derivatives(x, out, g, jac);
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Stage1EpigraphEvaluateWithDerivatives)->Unit(benchmark::kMicrosecond);
 
 // Only the spline construction (knots, collocation system, LU, power-basis conversion).
 void BM_TchBuild(benchmark::State& state) {

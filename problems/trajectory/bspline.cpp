@@ -1,5 +1,7 @@
 #include "problems/trajectory/bspline.hpp"
 
+#include "problems/trajectory/spline_algorithms.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <charconv>
@@ -11,7 +13,7 @@
 namespace tb::traj {
 namespace {
 
-constexpr int kMaxOrder = kMaxSplineDegree + 1;
+using detail::kMaxOrder;
 
 // Shortest round-trip text of a double, for error messages.
 std::string num(double x) {
@@ -143,27 +145,11 @@ void BSpline::check_span(std::size_t span, std::size_t out_size, std::size_t nee
 }
 
 void BSpline::basis_functions(std::size_t span, double t, std::span<double> N) const {
-  // The NURBS Book, algorithm A2.2.
-  const int p = p_;
-  check_span(span, N.size(), static_cast<std::size_t>(p) + 1);
-  std::array<double, kMaxOrder> left{}, right{};
-  N[0] = 1.0;
-  for (int j = 1; j <= p; ++j) {
-    left[j] = t - knots_[span + 1 - static_cast<std::size_t>(j)];
-    right[j] = knots_[span + static_cast<std::size_t>(j)] - t;
-    double saved = 0.0;
-    for (int r = 0; r < j; ++r) {
-      const double temp = N[r] / (right[r + 1] + left[j - r]);
-      N[r] = saved + right[r + 1] * temp;
-      saved = left[j - r] * temp;
-    }
-    N[j] = saved;
-  }
+  check_span(span, N.size(), static_cast<std::size_t>(p_) + 1);
+  detail::basis_functions(knots_.data(), p_, span, t, N.data());
 }
 
 void BSpline::basis_derivatives(std::size_t span, double t, int n_ders, std::span<double> ders) const {
-  // The NURBS Book, algorithm A2.3. ndu holds the basis functions (upper triangle, ndu[j][p]) and the
-  // knot differences (lower triangle); a holds the two most recent rows of the a_{k,j} coefficients.
   const int p = p_;
   const int P1 = p + 1;
   if (n_ders < 0 || n_ders > p) {
@@ -171,57 +157,7 @@ void BSpline::basis_derivatives(std::size_t span, double t, int n_ders, std::spa
                                 std::to_string(p) + "]");
   }
   check_span(span, ders.size(), static_cast<std::size_t>((n_ders + 1) * P1));
-  std::array<double, kMaxOrder * kMaxOrder> ndu{};
-  std::array<double, 2 * kMaxOrder> a{};
-  std::array<double, kMaxOrder> left{}, right{};
-  auto NDU = [&](int r, int c) -> double& { return ndu[static_cast<std::size_t>(r * P1 + c)]; };
-  auto A = [&](int r, int c) -> double& { return a[static_cast<std::size_t>(r * P1 + c)]; };
-  auto D = [&](int k, int j) -> double& { return ders[static_cast<std::size_t>(k * P1 + j)]; };
-
-  NDU(0, 0) = 1.0;
-  for (int j = 1; j <= p; ++j) {
-    left[j] = t - knots_[span + 1 - static_cast<std::size_t>(j)];
-    right[j] = knots_[span + static_cast<std::size_t>(j)] - t;
-    double saved = 0.0;
-    for (int r = 0; r < j; ++r) {
-      NDU(j, r) = right[r + 1] + left[j - r];
-      const double temp = NDU(r, j - 1) / NDU(j, r);
-      NDU(r, j) = saved + right[r + 1] * temp;
-      saved = left[j - r] * temp;
-    }
-    NDU(j, j) = saved;
-  }
-  for (int j = 0; j <= p; ++j) D(0, j) = NDU(j, p);
-  const int n = std::min(n_ders, p);
-  for (int r = 0; r <= p; ++r) {
-    int s1 = 0, s2 = 1;
-    A(0, 0) = 1.0;
-    for (int k = 1; k <= n; ++k) {
-      double d = 0.0;
-      const int rk = r - k, pk = p - k;
-      if (r >= k) {
-        A(s2, 0) = A(s1, 0) / NDU(pk + 1, rk);
-        d = A(s2, 0) * NDU(rk, pk);
-      }
-      const int j1 = (rk >= -1) ? 1 : -rk;
-      const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
-      for (int j = j1; j <= j2; ++j) {
-        A(s2, j) = (A(s1, j) - A(s1, j - 1)) / NDU(pk + 1, rk + j);
-        d += A(s2, j) * NDU(rk + j, pk);
-      }
-      if (r <= pk) {
-        A(s2, k) = -A(s1, k - 1) / NDU(pk + 1, r);
-        d += A(s2, k) * NDU(r, pk);
-      }
-      D(k, r) = d;
-      std::swap(s1, s2);
-    }
-  }
-  double factor = p;
-  for (int k = 1; k <= n; ++k) {
-    for (int j = 0; j <= p; ++j) D(k, j) *= factor;
-    factor *= (p - k);
-  }
+  detail::basis_derivatives(knots_.data(), p, span, t, n_ders, ders.data());
 }
 
 void BSpline::evaluate(double t, int n_ders, std::span<double> out, Side side) const {
@@ -261,64 +197,13 @@ PiecewisePolynomial BSpline::to_piecewise() const {
   const std::size_t p = static_cast<std::size_t>(p_);
   const std::size_t P1 = p + 1;
   const std::size_t n = coef_.size() - 1;
-  const std::size_t m = knots_.size() - 1;
 
   // Fast path for clamped knot vectors (end multiplicity p+1, interior multiplicities <= p), the case
   // of every interpolating spline: Bezier decomposition by knot insertion (The NURBS Book, A5.6), then
   // Bezier -> Taylor at the left end, c_k = C(p,k) Delta^k b_0 / h^k. About 20 times cheaper than A2.3
   // per span, and as accurate (convex combinations and differences).
-  bool clamped = true;
-  for (std::size_t k = 1; k <= p; ++k) {
-    clamped = clamped && knots_[k] == knots_[0] && knots_[m - k] == knots_[m];
-  }
-  for (std::size_t k = p + 1, run = 1; clamped && k + p + 1 <= m; ++k) {
-    run = (knots_[k] == knots_[k - 1]) ? run + 1 : 1;
-    if (run > p) clamped = false;
-  }
-  if (clamped) {
-    std::array<double, kMaxOrder> binom{};  // C(p, k)
-    binom[0] = 1.0;
-    for (std::size_t k = 1; k <= p; ++k) binom[k] = binom[k - 1] * static_cast<double>(p - k + 1) / static_cast<double>(k);
-    std::array<double, kMaxOrder> cur{}, next{}, alphas{}, d{};
-    for (std::size_t i = 0; i <= p; ++i) cur[i] = coef_[i];
-    std::size_t a = p, b = p + 1;
-    pp.breaks.push_back(knots_[a]);
-    while (b < m) {
-      const std::size_t i0 = b;
-      while (b < m && knots_[b + 1] == knots_[b]) ++b;
-      const std::size_t mult = b - i0 + 1;
-      if (mult < p) {
-        const double numer = knots_[b] - knots_[a];
-        for (std::size_t j = p; j > mult; --j) alphas[j - mult - 1] = numer / (knots_[a + j] - knots_[a]);
-        const std::size_t r = p - mult;
-        for (std::size_t j = 1; j <= r; ++j) {
-          const std::size_t save = r - j, s = mult + j;
-          for (std::size_t k = p; k >= s; --k) {
-            const double alpha = alphas[k - s];
-            cur[k] = alpha * cur[k] + (1.0 - alpha) * cur[k - 1];
-          }
-          if (b < m) next[save] = cur[p];
-        }
-      }
-      // cur holds the Bezier points of [u_a, u_b].
-      const double h = knots_[b] - knots_[a];
-      d = cur;
-      for (std::size_t k = 1; k <= p; ++k) {
-        for (std::size_t j = p; j >= k; --j) d[j] -= d[j - 1];
-      }
-      double hk = 1.0;
-      for (std::size_t k = 0; k <= p; ++k) {
-        pp.coeffs.push_back(binom[k] * d[k] / hk);
-        hk *= h;
-      }
-      pp.breaks.push_back(knots_[b]);
-      if (b < m) {
-        for (std::size_t i = p - mult; i <= p; ++i) next[i] = coef_[b - p + i];
-        cur = next;
-        a = b;
-        ++b;
-      }
-    }
+  if (detail::is_clamped<double>(p_, knots_)) {
+    detail::clamped_power_basis<double>(p_, knots_, coef_, pp.breaks, pp.coeffs);
     return pp;
   }
 
@@ -382,55 +267,49 @@ BSpline interpolate(int degree, std::span<const double> times, std::span<const d
     if (!std::isfinite(d)) throw std::invalid_argument("interpolate: non-finite end end condition");
   }
 
-  // Knots: t_0 (p+1 times), t_1 .. t_{m-2}, t_{m-1} (p+1 times).
-  const std::size_t nc = m + p - 1;  // number of coefficients
-  std::vector<double> knots;
-  knots.reserve(nc + p + 1);
-  knots.insert(knots.end(), p + 1, times[0]);
-  for (std::size_t k = 1; k + 1 < m; ++k) knots.push_back(times[k]);
-  knots.insert(knots.end(), p + 1, times[m - 1]);
-  // A spline with zero coefficients on these knots, used only for its basis routines.
-  const BSpline basis(degree, knots, std::vector<double>(nc, 0.0));
-
-  // Rows: start derivative conditions, interpolation at each t_k, end derivative conditions. Each row is
-  // scaled to unit max-norm (derivative rows scale like 1/h^r), which leaves the solution unchanged.
-  Eigen::MatrixXd Amat = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
-  Eigen::VectorXd rhs(static_cast<Eigen::Index>(nc));
-  std::array<double, kMaxOrder * kMaxOrder> ders{};
-  std::size_t row = 0;
-  auto put_row = [&](std::size_t span, int order, double t, double value) {
-    if (order == 0) {
-      basis.basis_functions(span, t, ders);  // A2.2 is enough (and cheaper) for value rows
-    } else {
-      basis.basis_derivatives(span, t, order, ders);
-    }
-    double scale = 0.0;
-    for (std::size_t j = 0; j <= p; ++j) scale = std::max(scale, std::abs(ders[static_cast<std::size_t>(order) * (p + 1) + j]));
-    if (!(scale > 0.0)) scale = 1.0;
-    for (std::size_t j = 0; j <= p; ++j) {
-      Amat(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(span - p + j)) =
-          ders[static_cast<std::size_t>(order) * (p + 1) + j] / scale;
-    }
-    rhs(static_cast<Eigen::Index>(row)) = value / scale;
-    ++row;
-  };
-  const std::size_t first_span = basis.find_span(times[0]);
-  const std::size_t last_span = basis.find_span(times[m - 1]);
-  for (std::size_t r = 0; r < ec.start.size(); ++r) put_row(first_span, static_cast<int>(r + 1), times[0], ec.start[r]);
-  for (std::size_t k = 0; k < m; ++k) put_row(basis.find_span(times[k]), 0, times[k], values[k]);
-  for (std::size_t r = 0; r < ec.end.size(); ++r) put_row(last_span, static_cast<int>(r + 1), times[m - 1], ec.end[r]);
-
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Amat);
-  const double rcond = lu.rcond();
-  if (!(rcond > 1e-13)) {
-    throw std::runtime_error("interpolate: the degree-" + std::to_string(p) +
-                             " interpolation system is numerically singular (reciprocal condition " +
-                             num(rcond) + "); are the end conditions compatible with the data count?");
-  }
-  const Eigen::VectorXd c = lu.solve(rhs);
-  std::vector<double> coef(c.data(), c.data() + c.size());
-  return BSpline(degree, std::move(knots), std::move(coef));
+  const std::vector<double> knots = detail::interpolation_knots(degree, times);
+  const std::vector<std::size_t> spans = detail::interpolation_spans(degree, knots, times);
+  std::vector<double> A, rhs;
+  detail::collocation_system<double>(degree, knots, values, ec, spans, A, rhs);
+  std::vector<double> coef = detail::solve_collocation(degree, A, rhs);
+  return BSpline(degree, knots, std::move(coef));
 }
+
+namespace detail {
+
+std::vector<std::size_t> interpolation_spans(int degree, std::span<const double> knots,
+                                             std::span<const double> times) {
+  const std::size_t p = static_cast<std::size_t>(degree);
+  // A spline with zero coefficients on these knots, used only for its span search (A2.1).
+  const BSpline basis(degree, std::vector<double>(knots.begin(), knots.end()),
+                      std::vector<double>(knots.size() - p - 1, 0.0));
+  std::vector<std::size_t> spans(times.size());
+  for (std::size_t k = 0; k < times.size(); ++k) spans[k] = basis.find_span(times[k]);
+  return spans;
+}
+
+std::vector<double> solve_collocation(int degree, std::span<const double> A_rowmajor, std::span<const double> rhs) {
+  const auto nc = static_cast<Eigen::Index>(rhs.size());
+  Eigen::MatrixXd Amat(nc, nc);
+  for (Eigen::Index r = 0; r < nc; ++r) {
+    for (Eigen::Index c = 0; c < nc; ++c) Amat(r, c) = A_rowmajor[static_cast<std::size_t>(r * nc + c)];
+  }
+  const Eigen::Map<const Eigen::VectorXd> b(rhs.data(), nc);
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Amat);
+  check_collocation_condition(lu.rcond(), degree);
+  const Eigen::VectorXd c = lu.solve(b);
+  return std::vector<double>(c.data(), c.data() + c.size());
+}
+
+void check_collocation_condition(double rcond, int degree) {
+  if (!(rcond > 1e-13)) {
+    throw std::runtime_error("interpolate: the degree-" + std::to_string(degree) +
+                             " interpolation system is numerically singular (reciprocal condition " + num(rcond) +
+                             "); are the end conditions compatible with the data count?");
+  }
+}
+
+}  // namespace detail
 
 // ---------------------------------------------------------------------------------------------------
 // BSplineTrajectory and TCH

@@ -11,24 +11,15 @@
 
 #include "core/options.hpp"
 #include "problems/trajectory/grid.hpp"
+#include "problems/trajectory/stage1_detail.hpp"
 
 namespace tb::traj {
-namespace {
-
-std::string num(double x) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, x);
-  return std::string(buf, res.ptr);
-}
+namespace detail {
 
 // ---------------------------------------------------------------------------------------------------
 // Gauss-Legendre nodes and weights on [-1, 1] (Newton on P_n from Chebyshev guesses), cached.
 
-struct GaussRule {
-  std::vector<double> x, w;
-};
-
-GaussRule compute_gauss(int n) {
+static GaussRule compute_gauss(int n) {
   GaussRule g;
   g.x.resize(static_cast<std::size_t>(n));
   g.w.resize(static_cast<std::size_t>(n));
@@ -69,6 +60,66 @@ const GaussRule& gauss(int n) {
     return r;
   }();
   return rules.at(static_cast<std::size_t>(n));
+}
+
+namespace {
+
+// P > 0: the degree as a compile-time constant (unrolled Horner); P = 0: pp.degree at run time.
+template <int P>
+ActiveSet scan_active_impl(const PiecewisePolynomial& pp, const UniformGrid& grid, bool only_a) {
+  ActiveSet e;
+  e.min_v.value = std::numeric_limits<double>::infinity();
+  const int p = P > 0 ? P : pp.degree;
+  const std::size_t np = pp.n_pieces();
+  const double step = grid.step_s;
+  std::span<const double> br(pp.breaks), co(pp.coeffs);
+  auto visit = [&](std::size_t j, double t, bool at_end) {
+    double q = 0.0, v = 0.0, a = 0.0;
+    piece_qva<double, double>(p, br, co, j, t, q, v, a);
+    if (std::abs(a) > e.abs_a.value) e.abs_a = {j, t, at_end, std::abs(a)};
+    if (only_a) return;
+    if (std::abs(q) > e.abs_q.value) e.abs_q = {j, t, at_end, std::abs(q)};
+    if (v > e.max_v.value) e.max_v = {j, t, at_end, v};
+    if (v < e.min_v.value) e.min_v = {j, t, at_end, v};
+  };
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < np; ++j) {
+    const bool last = (j + 1 == np);
+    const double t1 = pp.breaks[j + 1];
+    std::size_t k_end = k;
+    if (last) {
+      k_end = grid.n_regular;
+    } else {
+      while (k_end < grid.n_regular && static_cast<double>(k_end) * step < t1) ++k_end;
+    }
+    for (; k < k_end; ++k) visit(j, static_cast<double>(k) * step, false);
+    if (last && grid.has_end) visit(j, grid.end_s, true);
+  }
+  return e;
+}
+
+}  // namespace
+
+ActiveSet scan_active(const PiecewisePolynomial& pp, const UniformGrid& grid, bool only_a) {
+  switch (pp.degree) {
+    case 3: return scan_active_impl<3>(pp, grid, only_a);
+    case 5: return scan_active_impl<5>(pp, grid, only_a);
+    case 7: return scan_active_impl<7>(pp, grid, only_a);
+    default: return scan_active_impl<0>(pp, grid, only_a);
+  }
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::gauss;
+using detail::GaussRule;
+
+std::string num(double x) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, res.ptr);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -175,28 +226,8 @@ void scan_pp(const PiecewisePolynomial& pp, const UniformGrid& grid, bool only_a
   }
 }
 
-// Exact integral of a(t)^2 over the spline: a has degree p-2 per piece, a^2 degree 2p-4, and
-// Gauss-Legendre with p-1 nodes is exact up to degree 2p-3.
 double integral_a2_pp(const PiecewisePolynomial& pp) {
-  const int P = pp.degree;
-  if (P < 2) return 0.0;
-  const GaussRule& g = gauss(P - 1);
-  double total = 0.0;
-  std::array<double, kMaxSplineDegree + 1> ca{};
-  for (std::size_t j = 0; j < pp.n_pieces(); ++j) {
-    const double* c = pp.coeffs.data() + j * static_cast<std::size_t>(P + 1);
-    for (int r = 0; r + 1 < P; ++r) ca[static_cast<std::size_t>(r)] = (r + 1) * (r + 2) * c[r + 2];
-    const double h = pp.breaks[j + 1] - pp.breaks[j];
-    double acc = 0.0;
-    for (std::size_t i = 0; i < g.x.size(); ++i) {
-      const double s = 0.5 * h * (g.x[i] + 1.0);
-      double a = ca[static_cast<std::size_t>(P - 2)];
-      for (int r = P - 3; r >= 0; --r) a = a * s + ca[static_cast<std::size_t>(r)];
-      acc += g.w[i] * a * a;
-    }
-    total += 0.5 * h * acc;
-  }
-  return total;
+  return detail::integral_a2<double>(pp.degree, pp.breaks, pp.coeffs);
 }
 
 void check_settings_for_metrics(const Stage1Settings& s) {
@@ -257,6 +288,14 @@ void Stage1Settings::bind(tb::OptionBinder& b) {
   b.add("degree", degree, "B-spline degree, odd (5: the paper's quintic TCH)", {.min = 3, .max = kMaxSplineDegree});
   b.add("feasibility_tol", feasibility_tol,
         "tolerance on the constraints: |sum(h) - T| [s] and relative excess over each limit", {.min = 0});
+  // Added after results/paper was published: left out of the canonical spec at their defaults, so that
+  // specs, run seeds and those results stay valid (OptionBinder::omit_from_canonical_when).
+  b.add_choice("form", form, {"max", "epigraph"},
+               "max: f = the objective; epigraph: variables (h, s), f = s, +-a(t_i) <= s on the objective's grid "
+               "(smooth, for gradient solvers; objective paper or peak)");
+  b.omit_from_canonical_when("form", "max");
+  b.add("s_max_ms2", s_max_ms2, "upper bound of the epigraph variable s [m/s^2]", {.min = 0});
+  b.omit_from_canonical_when("s_max_ms2", "1");
 }
 
 void Stage1Settings::validate() const {
@@ -284,6 +323,16 @@ void Stage1Settings::validate() const {
   }
   if (objective != "paper" && objective != "peak" && objective != "rms") {
     throw tb::InputError(ctx + "option 'objective' = '" + objective + "' is not allowed; allowed: paper, peak, rms");
+  }
+  if (form != "max" && form != "epigraph") {
+    throw tb::InputError(ctx + "option 'form' = '" + form + "' is not allowed; allowed: max, epigraph");
+  }
+  if (form == "epigraph" && objective == "rms") {
+    throw tb::InputError(ctx + "form=epigraph needs a max-type objective (paper or peak); objective=rms is "
+                         "already smooth: use form=max");
+  }
+  if (!(s_max_ms2 > 0.0) || !std::isfinite(s_max_ms2)) {
+    throw tb::InputError(ctx + "option 's_max_ms2' = " + num(s_max_ms2) + " must be a finite number > 0 m/s^2");
   }
   if (degree < 3 || degree > kMaxSplineDegree || degree % 2 == 0) {
     throw tb::InputError(ctx + "option 'degree' = " + std::to_string(degree) + " must be odd and in [3, " +
@@ -419,6 +468,22 @@ Stage1Model::Stage1Model(Stage1Settings settings) : settings_(std::move(settings
   settings_.validate();
   lower_ = settings_.lower_bounds_s();
   upper_ = settings_.upper_bounds_s();
+  const double step = settings_.objective == "peak" ? settings_.grid_step_s : settings_.paper_step_s;
+  epigraph_grid_ = make_grid(settings_.T_cycle_s, step);
+  // x0: uniform timing, repaired into the bounds (sum = T_cycle); in the epigraph form with s = its peak
+  // |a| on the epigraph grid, so that x0 is feasible in both forms.
+  const std::size_t n = settings_.n_intervals();
+  x0_.assign(n, settings_.T_cycle_s / static_cast<double>(n));
+  if (epigraph()) x0_.push_back(0.0);
+  repair(x0_);
+  if (epigraph()) {
+    tb::Evaluation e;
+    evaluate(x0_, e);
+    double peak = 0.0;
+    for (std::size_t i = 5; i < e.c.size(); i += 2) peak = std::max(peak, e.c[i] + x0_[n]);  // a(t_i) - 0
+    for (std::size_t i = 6; i < e.c.size(); i += 2) peak = std::max(peak, e.c[i] + x0_[n]);  // -a(t_i) - 0
+    x0_[n] = std::min(peak, settings_.s_max_ms2);
+  }
 }
 
 const std::vector<std::string>& Stage1Model::metric_names() {
@@ -441,24 +506,36 @@ tb::ProblemInfo Stage1Model::info() const {
   }
   info.n_eq = 1;
   info.n_ineq = 4;
+  if (epigraph()) {
+    info.lower.push_back(0.0);
+    info.upper.push_back(settings_.s_max_ms2);
+    info.variable_names.push_back("s_ms2");
+    info.n_ineq += 2 * epigraph_grid_.size();
+  }
   info.metric_names = metric_names();
   info.feasibility_tol = settings_.feasibility_tol;
+  info.x0 = x0_;
+  // t(evaluate_with_derivatives) / t(evaluate) - 1, from bench/benchmarks/stage1_benchmark
+  // (BM_Stage1EvaluateWithDerivatives against BM_Stage1Evaluate, docs/trajectory.md).
+  info.derivative_cost = epigraph() ? kEpigraphDerivativeCost : kMaxFormDerivativeCost;
   return info;
 }
 
-void Stage1Model::evaluate(std::span<const double> x, tb::Evaluation& out) const {
+std::optional<BSplineTrajectory> Stage1Model::evaluate_durations(std::span<const double> x,
+                                                                 tb::Evaluation& out) const {
   check_durations(x, settings_.n_intervals());
   TrajectoryMetrics m;
+  std::optional<BSplineTrajectory> tr;
   try {
-    const BSplineTrajectory tr = make_tch(x, settings_.key_points_m, settings_.degree);
-    m = spline_metrics(tr, settings_);
+    tr.emplace(make_tch(x, settings_.key_points_m, settings_.degree));
+    m = spline_metrics(*tr, settings_);
   } catch (const std::runtime_error& e) {
     out.failed = true;
     out.failure_reason = e.what();
     out.f = std::numeric_limits<double>::quiet_NaN();
-    out.c.assign(5, std::numeric_limits<double>::quiet_NaN());
+    out.c.assign(info_constraints(), std::numeric_limits<double>::quiet_NaN());
     out.metrics.clear();
-    return;
+    return std::nullopt;
   }
   out.failed = false;
   out.failure_reason.clear();
@@ -476,10 +553,43 @@ void Stage1Model::evaluate(std::span<const double> x, tb::Evaluation& out) const
   out.metrics[5] = m.max_flow_extend_m3s;
   out.metrics[6] = m.max_flow_retract_m3s;
   out.metrics[7] = m.total_time_s;
+  return tr;
 }
 
-void Stage1Model::repair(std::span<double> x) const {
+void Stage1Model::evaluate(std::span<const double> x, tb::Evaluation& out) const { evaluate_point(x, out); }
+
+std::optional<BSplineTrajectory> Stage1Model::evaluate_point(std::span<const double> x, tb::Evaluation& out) const {
+  if (!epigraph()) return evaluate_durations(x, out);
+  const std::size_t n = settings_.n_intervals();
+  if (x.size() != n + 1) {
+    throw std::invalid_argument("servo.stage1 (form=epigraph): x has " + std::to_string(x.size()) +
+                                " entries, expected " + std::to_string(n + 1) + " (the durations and s)");
+  }
+  auto tr = evaluate_durations(x.first(n), out);
+  if (!tr) return tr;
+  const double s = x[n];
+  out.f = s;
+  const PiecewisePolynomial& pp = tr->piecewise();
+  const double factor = tr->duration_s() / settings_.T_cycle_s;
+  out.c.resize(info_constraints());
+  for (std::size_t i = 0; i < epigraph_grid_.size(); ++i) {
+    const double t = epigraph_grid_[i] * factor;
+    double q = 0.0, v = 0.0, a = 0.0;
+    detail::piece_qva<double, double>(pp.degree, pp.breaks, pp.coeffs, pp.find_piece(t), t, q, v, a);
+    out.c[5 + 2 * i] = a - s;
+    out.c[6 + 2 * i] = -a - s;
+  }
+  return tr;
+}
+
+std::size_t Stage1Model::info_constraints() const { return 5 + (epigraph() ? 2 * epigraph_grid_.size() : 0); }
+
+void Stage1Model::repair(std::span<double> x_all) const {
   const std::size_t n = lower_.size();
+  if (epigraph() && x_all.size() == n + 1) {
+    x_all[n] = std::isfinite(x_all[n]) ? std::clamp(x_all[n], 0.0, settings_.s_max_ms2) : x_all[n];
+  }
+  std::span<double> x = (epigraph() && x_all.size() == n + 1) ? x_all.first(n) : x_all;
   if (x.size() != n) {
     throw std::invalid_argument("servo.stage1 repair: h has " + std::to_string(x.size()) + " durations, expected " +
                                 std::to_string(n));

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <nlohmann/json_fwd.hpp>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -23,6 +24,7 @@
 
 #include "core/problem_model.hpp"
 #include "problems/trajectory/bspline.hpp"
+#include "problems/trajectory/grid.hpp"
 #include "problems/trajectory/trajectory.hpp"
 
 namespace tb {
@@ -44,6 +46,11 @@ struct Stage1Settings {
   double grid_step_s = 1e-3;     ///< step of the constraint grid and of objective_peak [s]
   double paper_step_s = 0.1;     ///< step of the grid of objective_paper (paper: Delta t = 0.1 s) [s]
   std::string objective = "paper";  ///< paper | peak | rms
+  /// max (default): f = the objective itself, a max over a grid (kinks where the active grid point
+  /// changes). epigraph: the smooth form for gradient solvers, variables (h, s), f = s, constraints
+  /// +-a(t_i) - s <= 0 on the objective's grid (see Stage1Model). Only for objective = paper | peak.
+  std::string form = "max";
+  double s_max_ms2 = 1.0;        ///< upper bound of the epigraph variable s [m/s^2] (lower bound 0)
   int degree = 5;                ///< spline degree, odd (5 is the paper's quintic)
   double feasibility_tol = 1e-6; ///< tolerance on the constraint values c (s for the equality, relative
                                  ///< for the inequalities); also ProblemInfo::feasibility_tol
@@ -107,6 +114,11 @@ void to_json(nlohmann::ordered_json& j, const TrajectoryMetrics& m);
 /// The same object as text, keys in the order above (indent < 0: one line).
 std::string to_json_string(const TrajectoryMetrics& m, int indent = 2);
 
+/// Measured extra cost of the derivatives, t(evaluate_with_derivatives) / t(evaluate) - 1
+/// (bench/benchmarks/stage1_benchmark; ProblemInfo::derivative_cost).
+inline constexpr double kMaxFormDerivativeCost = 1.0;
+inline constexpr double kEpigraphDerivativeCost = 1.0;
+
 /// The stage-1 timing problem as a tb::ProblemModel ("servo.stage1").
 ///
 ///  variables  h_1..h_n [s], bounds lower_k = max(h_min, |Q_k - Q_{k-1}|/Vc) (eq. 22), upper = h_max
@@ -115,6 +127,24 @@ std::string to_json_string(const TrajectoryMetrics& m, int indent = 2);
 ///  c[1..4]    stage1_inequalities(): relative excess over each limit (0.01 = 1 % over the limit)
 ///  metrics    metric_names(): max_abs_a_paper_grid_ms2, max_abs_a_ms2, rms_a_ms2, max_abs_q_m,
 ///             max_abs_v_ms, max_flow_extend_m3s, max_flow_retract_m3s, total_time_s
+///  x0         uniform timing h_k = T_cycle / n (repaired into the bounds), the start=problem point
+///
+/// form=epigraph (objective paper or peak): variables (h_1..h_n, s) with s in [0, s_max_ms2] [m/s^2];
+///  f = s; c[0..4] as above; then for each point t_i of the objective's grid two inequalities
+///  c[5+2i] = a(t_i) - s <= 0 and c[6+2i] = -a(t_i) - s <= 0 [m/s^2]. The grid is the objective's grid
+///  of the nominal cycle, t_i = g_i * sum(h) / T_cycle with g_i = make_grid(T_cycle, step)[i]: the same
+///  points as the max form's grid when sum(h) = T_cycle, a fixed number of them everywhere, and smooth
+///  in h. At a feasible point s >= max_i |a(t_i)| - tol, with equality at the optimum, so f is in the
+///  units of the max form (m/s^2) and the metrics (the same eight) carry the true peak accelerations.
+///  x0 = (uniform timing, its max_i |a(t_i)|).
+///
+/// Derivatives (evaluate_with_derivatives): forward-mode AD with ceres::Jet through the whole chain
+/// (knot times, collocation system, its solution by implicit differentiation of the LU, the power
+/// basis, the metrics) with respect to the durations; exact for the smooth parts. The max-type metrics
+/// (the max objectives, max|q|, max|v|, the flows) have kinks where the maximising grid point changes:
+/// the derivative returned is that of the value at the active grid point, the first grid point in time
+/// order that attains the maximum (so d|a|/dh = sign(a(t*)) da(t*)/dh), and for max(v, 0) the branch
+/// std::max takes (v when v >= 0). The values are those of evaluate(), bit for bit.
 ///
 /// repair() makes the equality hold (see its comment). A spline whose linear system is numerically
 /// singular (not seen inside the bounds) is reported as a failed evaluation, not thrown.
@@ -124,25 +154,44 @@ class Stage1Model {
   explicit Stage1Model(Stage1Settings settings = {});
 
   tb::ProblemInfo info() const;
-  /// x = h [s]; x.size() must be n_intervals() (std::invalid_argument otherwise).
+  /// x = h [s] (and s [m/s^2] last in the epigraph form); x.size() must be dim (std::invalid_argument
+  /// otherwise).
   void evaluate(std::span<const double> x, tb::Evaluation& out) const;
+  /// evaluate() with the gradient of f and the constraint Jacobian (see the class comment).
+  void evaluate_with_derivatives(std::span<const double> x, tb::Evaluation& out, std::span<double> grad_f,
+                                 std::span<double> jac_c) const;
   /// Iterative clip-and-rescale: clamp x into the bounds, then repeat { scale the free components by
   /// (T - sum of fixed) / (sum of free); fix at its bound every component the scaling pushed out } until
   /// none moves out (at most n rounds; all scalings go the same way, so a fixed component never needs
   /// to be freed). A final rounding correction puts the residual on the free component with the most
   /// room. Ends with |sum(x) - T| <= 1e-12 T whenever sum(lower) <= T <= sum(upper) (guaranteed by
-  /// validate()). Non-finite entries or a wrong length throw std::invalid_argument.
+  /// validate()). Non-finite entries or a wrong length throw std::invalid_argument. In the epigraph
+  /// form only the durations are repaired (s is clamped into its bounds).
   void repair(std::span<double> x) const;
 
   const Stage1Settings& settings() const { return settings_; }
   static const std::vector<std::string>& metric_names();
+  bool epigraph() const { return settings_.form == "epigraph"; }
+  /// The nominal grid g_i of the epigraph constraints (make_grid(T_cycle, objective's step)).
+  const UniformGrid& epigraph_grid() const { return epigraph_grid_; }
 
  private:
+  /// The max form at durations h into out (f, c[0..4], metrics); returns the TCH, or nothing when the
+  /// spline could not be built (out is then a failed evaluation).
+  std::optional<BSplineTrajectory> evaluate_durations(std::span<const double> h, tb::Evaluation& out) const;
+  /// evaluate(), returning the TCH it built (for the derivative pass).
+  std::optional<BSplineTrajectory> evaluate_point(std::span<const double> x, tb::Evaluation& out) const;
+
+  std::size_t info_constraints() const;
+
   Stage1Settings settings_;
-  std::vector<double> lower_, upper_;
+  std::vector<double> lower_, upper_;  ///< bounds of the durations [s]
+  UniformGrid epigraph_grid_;
+  std::vector<double> x0_;
 };
 
 static_assert(tb::ProblemModel<Stage1Model>);
 static_assert(tb::HasRepair<Stage1Model>);
+static_assert(tb::HasDerivatives<Stage1Model>);
 
 }  // namespace tb::traj
