@@ -1,9 +1,11 @@
 # The tunebench program. The commands are a library so tests can call them in-process.
 add_library(tunebench_cli
+  cmd_evaluate.cpp
   cmd_list.cpp
   cmd_paper.cpp
   cmd_simulate.cpp
   cmd_solve.cpp
+  number_list.cpp
   registration.cpp
   output_file.cpp
   paper_report.cpp

@@ -18,7 +18,13 @@ void print_entries(const R& registry, bool details) {
       std::cout << ":";
       for (std::size_t i = 0; i < options.size(); ++i) std::cout << (i ? "," : "") << options[i].key << "=" << options[i].value;
     }
-    std::cout << "  -- " << e.summary << '\n';
+    std::cout << "  -- " << e.summary;
+    if (!e.features.empty()) {
+      std::cout << " [";
+      for (std::size_t i = 0; i < e.features.size(); ++i) std::cout << (i ? ", " : "") << e.features[i];
+      std::cout << "]";
+    }
+    std::cout << '\n';
     if (details) {
       for (const auto& o : options) std::cout << "    " << o.key << "  (" << o.type << ")  " << o.doc << '\n';
     }

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/commands.hpp"
+#include "bench/number_list.hpp"
 #include "bench/output_file.hpp"
 #include "bench/paper_report.hpp"
 #include "bench/stage1_source.hpp"
@@ -24,24 +25,6 @@
 
 namespace tb::cli {
 namespace {
-
-std::vector<double> parse_list(const std::string& text, const std::string& what) {
-  std::vector<double> v;
-  std::size_t pos = 0;
-  while (pos <= text.size()) {
-    const auto comma = text.find(',', pos);
-    const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size()) {
-      throw InputError(what + ": '" + item + "' is not a number (expected a comma-separated list)");
-    }
-    v.push_back(x);
-    if (comma == std::string::npos) break;
-    pos = comma + 1;
-  }
-  return v;
-}
 
 std::pair<std::string, std::string> split_setting(const std::string& s) {
   const auto eq = s.find('=');
@@ -63,7 +46,7 @@ std::unique_ptr<traj::Trajectory> reference_from(const std::string& spec) {
 
 std::vector<double> durations_from(const std::string& h, const std::string& file) {
   if (!h.empty() && !file.empty()) throw InputError("give either --h or --from, not both");
-  if (!h.empty()) return parse_list(h, "--h");
+  if (!h.empty()) return parse_number_list(h, "--h");
   if (!file.empty()) return load_stage1_durations(file);
   return stage1_durations("firefly", 1);
 }
@@ -71,7 +54,7 @@ std::vector<double> durations_from(const std::string& h, const std::string& file
 }  // namespace
 
 int run_simulate(const SimulateArgs& args) {
-  const std::vector<double> g = parse_list(args.gains, "--gains");
+  const std::vector<double> g = parse_number_list(args.gains, "--gains");
   if (g.size() != 3) throw InputError("--gains: expected KP,KD,LAMBDA (3 values), got " + std::to_string(g.size()));
   servo::ServoConfig cfg;
   servo::SimOptions sim;

@@ -27,6 +27,16 @@ struct SolveArgs {
 };
 int run_solve(const SolveArgs& args);
 
+/// `tunebench evaluate`: one point of a problem (values, constraints, metrics, optionally derivatives).
+struct EvaluateArgs {
+  std::string problem;
+  std::string x;             ///< v1,v2,... (dim values inside the bounds)
+  bool gradient = false;     ///< also the gradient and the constraint Jacobian
+  std::string fd = "forward";  ///< finite differences when the problem has no derivatives: forward | central
+  bool json = false;
+};
+int run_evaluate(const EvaluateArgs& args);
+
 }  // namespace tb::cli
 
 namespace tb::cli {

@@ -31,6 +31,17 @@ int main(int argc, char** argv) {
   solve->add_flag("--json", solve_args.json, "print one JSON object instead of the summary");
   solve->add_option("--save", solve_args.save_path, "write the result as JSON to this file");
 
+  EvaluateArgs eval_args;
+  auto* evaluate = app.add_subcommand("evaluate", "Evaluate one point of a problem (and its derivatives)");
+  evaluate->add_option("--problem", eval_args.problem, "problem spec, name:key=value,...")->required();
+  evaluate->add_option("--x", eval_args.x, "the point, v1,v2,... (one value per variable, inside the bounds)")->required();
+  evaluate->add_flag("--gradient", eval_args.gradient,
+                     "also the gradient and constraint Jacobian (finite differences when the problem has no derivatives)");
+  evaluate->add_option("--fd", eval_args.fd, "finite differences: forward | central")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"forward", "central"}));
+  evaluate->add_flag("--json", eval_args.json, "print one JSON object");
+
   SimulateArgs sim_args;
   auto* simulate = app.add_subcommand("simulate", "Simulate one closed-loop cycle of the servo-positioner");
   simulate->add_option("--trajectory", sim_args.trajectory, "poly7 | tch | stage-1 result .json | trajectory .csv")
@@ -73,6 +84,7 @@ int main(int argc, char** argv) {
   try {
     if (*list) return run_list(list_args);
     if (*solve) return run_solve(solve_args);
+    if (*evaluate) return run_evaluate(eval_args);
     if (*simulate) return run_simulate(sim_args);
     if (*trajectory) return run_trajectory(traj_args);
     if (*table1) return run_table1(t1_args);

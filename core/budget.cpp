@@ -18,6 +18,7 @@ std::string_view to_string(StopReason reason) {
     case StopReason::best_stagnation: return "best_stagnation";
     case StopReason::max_generations: return "max_generations";
     case StopReason::solver_converged: return "solver_converged";
+    case StopReason::max_iterations: return "max_iterations";
     case StopReason::observer: return "observer";
     case StopReason::solver_failure: return "solver_failure";
   }

@@ -21,6 +21,7 @@ enum class StopReason {
   best_stagnation,   ///< best point moved less than its threshold over the window (paper criterion 2)
   max_generations,   ///< generation limit of a population-based solver (paper criterion 3)
   solver_converged,  ///< the solver's own convergence test (tolerances) was met
+  max_iterations,    ///< the solver's own iteration limit (Ipopt max_iter, Ceres max_num_iterations)
   observer,          ///< an observer callback asked to stop
   solver_failure,    ///< the solver ended with an error of its own (see the message)
 };

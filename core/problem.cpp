@@ -115,23 +115,19 @@ double Problem::evaluation_equivalents() const {
   return static_cast<double>(evaluations_) + info().derivative_cost * static_cast<double>(gradient_evaluations_);
 }
 
-bool Problem::exhausted() const {
-  if (target_hit_) return true;
-  if (budget_.max_evaluations > 0 && evaluations_ >= budget_.max_evaluations) return true;
+StopReason Problem::budget_stop() const {
+  if (target_hit_) return StopReason::target_reached;
+  if (budget_.max_evaluations > 0 && evaluations_ >= budget_.max_evaluations) return StopReason::max_evaluations;
   if (budget_.max_evaluation_equivalents > 0.0 && evaluation_equivalents() >= budget_.max_evaluation_equivalents) {
-    return true;
+    return StopReason::max_evaluation_equivalents;
   }
-  if (budget_.max_seconds > 0.0 && elapsed_seconds() >= budget_.max_seconds) return true;
-  return false;
+  if (budget_.max_seconds > 0.0 && elapsed_seconds() >= budget_.max_seconds) return StopReason::max_time;
+  return StopReason::none;
 }
 
 void Problem::check_budget_before() {
-  if (target_hit_) throw StopRun(StopReason::target_reached);
-  if (budget_.max_evaluations > 0 && evaluations_ >= budget_.max_evaluations) throw StopRun(StopReason::max_evaluations);
-  if (budget_.max_evaluation_equivalents > 0.0 && evaluation_equivalents() >= budget_.max_evaluation_equivalents) {
-    throw StopRun(StopReason::max_evaluation_equivalents);
-  }
-  if (budget_.max_seconds > 0.0 && elapsed_seconds() >= budget_.max_seconds) throw StopRun(StopReason::max_time);
+  const StopReason stop = budget_stop();
+  if (stop != StopReason::none) throw StopRun(stop);
 }
 
 void Problem::check_point(std::span<const double> x, const char* what) const {

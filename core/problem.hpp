@@ -190,7 +190,10 @@ class Problem {
   void repair(std::span<double> x) const { model_.repair(x); }
 
   /// True once the budget is spent (a solver may check this to end a generation cleanly).
-  bool exhausted() const;
+  bool exhausted() const { return budget_stop() != StopReason::none; }
+  /// Why the budget is spent (target reached, evaluations, equivalents, time), or StopReason::none: the
+  /// reason the next evaluation would throw StopRun with (for adapters that stop a library themselves).
+  StopReason budget_stop() const;
 
   std::int64_t evaluations() const { return evaluations_; }
   std::int64_t constraint_evaluations() const { return constraint_evaluations_; }

@@ -18,6 +18,10 @@ template <class Made>
 struct RegistryEntry {
   std::string name;
   std::string summary;
+  /// Static properties of what make() builds, known without building it (problems: "derivatives",
+  /// "residuals", from model_features<M>()); `tunebench list` prints them, adapters list by them the
+  /// problems they serve.
+  std::vector<std::string> features;
   /// Option list with defaults (from a default-constructed options struct).
   std::function<std::vector<OptionDoc>()> options;
   /// Builds from parsed key=value pairs; throws InputError for bad keys or values.
@@ -53,6 +57,27 @@ class Registry {
   std::string kind_;
   std::vector<RegistryEntry<Made>> entries_;
 };
+
+/// The features of a model type: "derivatives" (HasDerivatives) and "residuals" (HasResiduals).
+template <class M>
+std::vector<std::string> model_features() {
+  std::vector<std::string> f;
+  if constexpr (HasDerivatives<M>) f.push_back("derivatives");
+  if constexpr (HasResiduals<M>) f.push_back("residuals");
+  return f;
+}
+
+/// Names of the entries that have `feature`, comma-separated.
+template <class Made>
+std::string names_with_feature(const Registry<Made>& registry, const std::string& feature) {
+  std::string s;
+  for (const auto& e : registry.entries()) {
+    for (const auto& f : e.features) {
+      if (f == feature) s += (s.empty() ? "" : ", ") + e.name;
+    }
+  }
+  return s;
+}
 
 using SolverRegistry = Registry<std::unique_ptr<Solver>>;
 using ProblemRegistry = Registry<AnyModel>;

@@ -7,7 +7,7 @@
 
 namespace tb {
 
-void StartOptions::bind(OptionBinder& b) {
+void bind_start_option(OptionBinder& b, std::string& start) {
   b.add_choice("start", start, {"random", "problem", "center"},
                "start point: random (uniform in the box, from the run seed), problem (the problem's own x0), "
                "center (middle of the box)");

@@ -22,12 +22,8 @@ namespace tb {
 
 class OptionBinder;
 
-struct StartOptions {
-  std::string start = "random";  ///< random | problem | center
-
-  /// Adds the key `start` (one of random|problem|center).
-  void bind(OptionBinder& b);
-};
+/// Adds the option key `start` (one of random|problem|center, default whatever `start` holds).
+void bind_start_option(OptionBinder& b, std::string& start);
 
 /// The start point of a run under `rule` ("random", "problem" or "center"). `who` names the solver in
 /// errors (InputError: unknown rule, or start=problem on a problem without x0, naming the problem).

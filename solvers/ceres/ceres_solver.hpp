@@ -1,0 +1,52 @@
+#pragma once
+// `ceres`: Ceres Solver 2.1 (Debian 12), bounded nonlinear least squares on the residual form of a
+// problem (HasResiduals: min |r(x)|^2 within the box), with the residual Jacobian from the model when it
+// has derivatives, else from the handle's finite differences (option fd; counted as evaluations).
+//
+// - Box bounds: Ceres' least-squares Problem takes them (SetParameterLowerBound/UpperBound), with a
+//   projected trust region; convergence with an active bound can stop short (ceres#187), and the
+//   handle's best point is the result in any case. Points are clamped into the box before evaluation.
+// - Problems without a residual form are refused before the run, with the list of those Ceres serves.
+//   Constraints: none (the residual problems have none).
+// - The run's budget and observer stop Ceres through an IterationCallback (SOLVER_ABORT); exceptions in
+//   the cost function are kept and rethrown unchanged after Solve. A failed evaluation is reported to
+//   Ceres as an unsuccessful evaluation (it then shrinks the trust region).
+// - Every TerminationType maps to a StopReason, with Ceres' name and message in the message.
+// - Ceres defaults to 50 iterations; here max_iterations = 1000 by default.
+
+#include <string>
+
+#include "core/options.hpp"
+#include "core/solver.hpp"
+#include "solvers/adapter_support.hpp"
+
+namespace tb {
+
+struct CeresOptions {
+  std::string trust_region = "levenberg_marquardt";  ///< levenberg_marquardt | dogleg
+  int max_iterations = 1000;        ///< Ceres max_num_iterations
+  double function_tolerance = 1e-12;  ///< relative change of the cost
+  double gradient_tolerance = 1e-12;  ///< max-norm of the projected gradient
+  double parameter_tolerance = 1e-10; ///< relative step size
+  LocalSolverOptions local_options;
+
+  void bind(OptionBinder& b);
+  void validate() const;
+};
+
+class CeresSolver final : public Solver {
+ public:
+  /// served: the problems with a residual form, for the refusal message.
+  CeresSolver(CeresOptions options, std::string served);
+  std::string spec() const override;
+  Capabilities capabilities() const override;
+  SolverReport run(Problem& problem, const RunContext& context) override;
+  std::int64_t iterations_done() const override { return iterations_; }
+
+ private:
+  CeresOptions options_;
+  std::string served_;
+  std::int64_t iterations_ = 0;
+};
+
+}  // namespace tb

@@ -1,0 +1,69 @@
+#pragma once
+// `nlopt:algorithm=NAME`: every algorithm of the installed NLopt (2.7.1 on Debian 12) by its NLopt name
+// (nlopt_algorithm_to_string: LN_COBYLA, LD_SLSQP, GN_ISRES, AUGLAG, G_MLSL, ...), through NLopt's C
+// interface (the C++ wrapper throws on ROUNDOFF_LIMITED and FORCED_STOP and hides user exceptions).
+//
+// - Bounds are passed as box bounds (the only way NLopt keeps them, nlopt#443), and every point NLopt
+//   hands over is clamped into the box before it is evaluated (BOBYQA can exceed a bound by round-off,
+//   nlopt#625; LN_NEWUOA ignores bounds altogether).
+// - Constraints are passed natively (nlopt_add_{in,}equality_mconstraint, tolerance 0.1 x the
+//   problem's feasibility_tol) to the algorithms that take them; on a constrained problem any other
+//   algorithm is refused before the run, with the list of those that do.
+// - Derivatives: when NLopt asks for a gradient (LD_*, GD_*, and AUGLAG/MLSL with a derivative-based
+//   local algorithm), the problem's evaluate_with_derivatives, or the handle's finite differences
+//   (option fd) for a model without derivatives. One memo (core/point_cache.hpp) answers the objective
+//   and constraint callbacks at the same point with one simulation.
+// - Seeds: nlopt_srand(run seed) in the thread that calls nlopt_optimize, right before it (NLopt's RNG is
+//   thread-local and otherwise seeded from the clock); every algorithm is seeded, stochastic or not.
+// - Budget and observer stops, and any exception in a callback, force NLopt to stop (nlopt_force_stop)
+//   and are rethrown unchanged after nlopt_optimize returns. A point whose evaluation failed is given
+//   to NLopt as +HUGE_VAL (zero gradient). The result is the handle's best point, never NLopt's.
+// - Every nlopt_result maps to a StopReason, with NLopt's name in the message (ROUNDOFF_LIMITED counts
+//   as converged, as its maintainer says it is "not really failing", nlopt#550).
+// - Global algorithms ignore xtol/ftol (nlopt#505): with neither a run budget nor `maxeval` they stop
+//   after kDefaultGlobalMaxeval evaluations.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/options.hpp"
+#include "core/solver.hpp"
+#include "solvers/adapter_support.hpp"
+
+namespace tb {
+
+/// NLopt's maxeval for global algorithms when nothing else bounds the run (named choice).
+inline constexpr std::int64_t kDefaultGlobalMaxeval = 10000;
+
+struct NloptOptions {
+  std::string algorithm = "LN_COBYLA";  ///< the NLopt name (default: takes every kind of constraint, no derivatives)
+  /// Local algorithm of AUGLAG, AUGLAG_EQ, G_MLSL, G_MLSL_LDS (which need one; "default" means LN_COBYLA,
+  /// NLopt's own derivative-free default) and optionally of LN/LD_AUGLAG(_EQ), GN/GD_MLSL(_LDS).
+  std::string local = "default";
+  double xtol_rel = 1e-8;      ///< relative tolerance on x (0 = off)
+  double ftol_rel = 0.0;       ///< relative tolerance on f (0 = off)
+  double initial_step = 0.0;   ///< initial step as a fraction of each variable's box width (0 = NLopt's default)
+  int population = 0;          ///< population of CRS2, MLSL, ISRES, ESCH, StoGO-rand (0 = NLopt's default)
+  std::int64_t maxeval = 0;    ///< NLopt's own evaluation limit (0 = none; the run's budget applies anyway)
+  LocalSolverOptions local_options;
+
+  void bind(OptionBinder& b);
+  void validate() const;
+};
+
+/// The algorithm names of the installed NLopt, in NLopt's order (those compiled in).
+const std::vector<std::string>& nlopt_algorithm_names();
+
+class NloptSolver final : public Solver {
+ public:
+  explicit NloptSolver(NloptOptions options);
+  std::string spec() const override;
+  Capabilities capabilities() const override;
+  SolverReport run(Problem& problem, const RunContext& context) override;
+
+ private:
+  NloptOptions options_;
+};
+
+}  // namespace tb
