@@ -73,6 +73,16 @@ bool stochastic(nlopt_algorithm a) {
          a == NLOPT_GN_CRS2_LM || is_mlsl(a) || a == NLOPT_GN_ISRES || a == NLOPT_GN_ESCH;
 }
 bool global(const std::string& name) { return name[0] == 'G'; }
+/// Algorithms that never look at the start point (DIRECT starts at the centre of the box, StoGO and
+/// AGS at their own points): start=random does not make their runs differ.
+bool ignores_start(nlopt_algorithm a) {
+  return a == NLOPT_GN_DIRECT || a == NLOPT_GN_DIRECT_L || a == NLOPT_GN_DIRECT_L_RAND || a == NLOPT_GN_DIRECT_NOSCAL ||
+         a == NLOPT_GN_DIRECT_L_NOSCAL || a == NLOPT_GN_DIRECT_L_RAND_NOSCAL || a == NLOPT_GN_ORIG_DIRECT ||
+         a == NLOPT_GN_ORIG_DIRECT_L || a == NLOPT_GD_STOGO || a == NLOPT_GD_STOGO_RAND || a == NLOPT_GN_AGS;
+}
+/// StoGO's main loop tests only the evaluation count and the time (global.cc, Global::InTime), never
+/// nlopt_force_stop: it must be given NLopt's own maxeval/maxtime from the run's budget.
+bool ignores_force_stop(nlopt_algorithm a) { return a == NLOPT_GD_STOGO || a == NLOPT_GD_STOGO_RAND; }
 
 /// The local algorithm actually used ("default" resolved as NLopt resolves it).
 std::string effective_local(nlopt_algorithm a, const std::string& local) {
@@ -116,6 +126,10 @@ struct CallbackData {
   nlopt_opt opt = nullptr;
   std::vector<double> x;          ///< the clamped point
   std::int64_t bad_derivatives = 0;  ///< evaluation number of a non-finite derivative (0: none)
+  /// What the callbacks return once a stop was requested: the last values NLopt saw, finite, so that
+  /// its arithmetic stays finite until it checks the stop flag (LN_NEWUOA_BOUND spent 20 s in its
+  /// subproblem on +HUGE_VAL before it did).
+  double last_f = 0.0;
 
   CallbackData(Problem& p, FiniteDifferences fd) : problem(p), cache(p, fd) {}
 
@@ -143,9 +157,14 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
       return;
     }
     f = r.eval.f;
+    d.last_f = f;
     if (grad) std::copy(d.cache.gradient().begin(), d.cache.gradient().end(), grad);
   });
-  if (!ok) d.stop();
+  if (!ok) {
+    d.stop();
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return d.last_f;
+  }
   return f;
 }
 
@@ -165,9 +184,37 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
     }
   });
   if (!ok) {
-    for (unsigned i = 0; i < m; ++i) result[i] = HUGE_VAL;
+    for (unsigned i = 0; i < m; ++i) result[i] = 0.0;
+    if (grad) std::fill(grad, grad + static_cast<std::size_t>(m) * n, 0.0);
     d.stop();
   }
+}
+
+/// One scalar inequality (AGS takes only scalar constraint functions, ags.cc).
+struct ScalarConstraint {
+  CallbackData* data;
+  std::size_t row;
+};
+
+double scalar_constraint(unsigned n, const double* x, double* grad, void* p) {
+  const auto& sc = *static_cast<ScalarConstraint*>(p);
+  auto& d = *sc.data;
+  double value = HUGE_VAL;
+  const bool ok = d.guard.run([&] {
+    const EvalRecord& r = d.at(x, grad != nullptr);
+    if (r.eval.failed) {
+      if (grad) std::fill(grad, grad + n, 0.0);
+      return;
+    }
+    value = r.eval.c[sc.row];
+    if (grad) std::copy_n(d.cache.jacobian().begin() + static_cast<std::ptrdiff_t>(sc.row * n), n, grad);
+  });
+  if (!ok) {
+    d.stop();
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return 0.0;
+  }
+  return value;
 }
 
 void check(nlopt_result r, nlopt_opt opt, const char* what) {
@@ -228,7 +275,7 @@ Capabilities NloptSolver::capabilities() const {
   c.native_inequality = takes_inequalities(a.id);
   c.native_equality = takes_equalities(a.id);
   c.stochastic = stochastic(a.id);
-  c.random_start = options_.local_options.start == "random";
+  c.random_start = options_.local_options.start == "random" && !ignores_start(a.id);
   c.refusal_hint = "NLopt algorithms that take inequality constraints: " + join_names(takes_inequalities) +
                    "; equality constraints: " + join_names(takes_equalities);
   return c;
@@ -254,7 +301,21 @@ SolverReport NloptSolver::run(Problem& problem, const RunContext& context) {
     check(nlopt_add_equality_mconstraint(opt.get(), static_cast<unsigned>(info.n_eq), constraints<true>, &data, tol.data()),
           opt.get(), "add_equality_mconstraint");
   }
-  if (info.n_ineq > 0) {
+  std::vector<ScalarConstraint> scalar;  // AGS: one function per inequality
+  if (alg.id == NLOPT_GN_AGS) {
+    // AGS (ags.cc) accepts at most 10 variables and 10 constraints, each a scalar function.
+    if (info.dim() > 10 || info.n_ineq > 10) {
+      throw InputError("solver 'nlopt:algorithm=GN_AGS' handles at most 10 variables and 10 inequality "
+                       "constraints (NLopt's AGS); problem '" + info.name + "' has " + std::to_string(info.dim()) +
+                       " and " + std::to_string(info.n_ineq));
+    }
+    scalar.reserve(info.n_ineq);
+    for (std::size_t i = 0; i < info.n_ineq; ++i) {
+      scalar.push_back({&data, info.n_eq + i});
+      check(nlopt_add_inequality_constraint(opt.get(), scalar_constraint, &scalar.back(), ctol), opt.get(),
+            "add_inequality_constraint");
+    }
+  } else if (info.n_ineq > 0) {
     const std::vector<double> tol(info.n_ineq, ctol);
     check(nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(info.n_ineq), constraints<false>, &data,
                                            tol.data()),
@@ -262,6 +323,9 @@ SolverReport NloptSolver::run(Problem& problem, const RunContext& context) {
   }
   auto set_tolerances = [&](nlopt_opt o) {
     check(nlopt_set_xtol_rel(o, options_.xtol_rel), o, "set_xtol_rel");
+    // NLopt 2.7.1 allocates xtol_abs lazily, and MLSL and AUGLAG copy it into their default local
+    // optimizer with memcpy from NULL (a crash) unless it was set: set it (0 = off) on every optimizer.
+    check(nlopt_set_xtol_abs1(o, 0.0), o, "set_xtol_abs1");
     check(nlopt_set_ftol_rel(o, options_.ftol_rel), o, "set_ftol_rel");
     if (options_.initial_step > 0.0) {
       std::vector<double> dx(n);
@@ -273,7 +337,20 @@ SolverReport NloptSolver::run(Problem& problem, const RunContext& context) {
   std::int64_t maxeval = options_.maxeval;
   const Budget& budget = problem.budget();
   const bool bounded_run = budget.max_evaluations > 0 || budget.max_evaluation_equivalents > 0.0 || budget.max_seconds > 0.0;
-  if (maxeval == 0 && global(alg.name) && !bounded_run) maxeval = kDefaultGlobalMaxeval;
+  if (maxeval == 0 && !bounded_run) maxeval = global(alg.name) ? kDefaultGlobalMaxeval : kDefaultLocalMaxeval;
+  if (ignores_force_stop(alg.id)) {
+    // Each StoGO call is one point (no constraints, so no memo hits): the remaining budget in calls.
+    std::int64_t left = 0;
+    if (budget.max_evaluations > 0) left = budget.max_evaluations - problem.evaluations();
+    if (budget.max_evaluation_equivalents > 0.0) {
+      const auto eq = static_cast<std::int64_t>(std::ceil(budget.max_evaluation_equivalents - problem.evaluation_equivalents()));
+      left = left > 0 ? std::min(left, eq) : eq;
+    }
+    if (left > 0) maxeval = maxeval > 0 ? std::min(maxeval, left + 1) : left + 1;
+    if (budget.max_seconds > 0.0) {
+      check(nlopt_set_maxtime(opt.get(), std::max(1e-3, budget.max_seconds - problem.elapsed_seconds())), opt.get(), "set_maxtime");
+    }
+  }
   if (maxeval > 0) check(nlopt_set_maxeval(opt.get(), static_cast<int>(std::min<std::int64_t>(maxeval, 2000000000))), opt.get(), "set_maxeval");
   if (options_.population > 0) check(nlopt_set_population(opt.get(), static_cast<unsigned>(options_.population)), opt.get(), "set_population");
   OptPtr local(nullptr, &nlopt_destroy);

@@ -20,8 +20,12 @@
 //   to NLopt as +HUGE_VAL (zero gradient). The result is the handle's best point, never NLopt's.
 // - Every nlopt_result maps to a StopReason, with NLopt's name in the message (ROUNDOFF_LIMITED counts
 //   as converged, as its maintainer says it is "not really failing", nlopt#550).
-// - Global algorithms ignore xtol/ftol (nlopt#505): with neither a run budget nor `maxeval` they stop
-//   after kDefaultGlobalMaxeval evaluations.
+// - A run with neither a budget nor `maxeval` is capped: global algorithms ignore xtol/ftol
+//   (nlopt#505) and stop after kDefaultGlobalMaxeval function calls, local ones after
+//   kDefaultLocalMaxeval (COBYLA can go on without converging, nlopt#370: on rosenbrock-3 from one
+//   random start it was still running after 100 s). StoGO (GD_STOGO, GD_STOGO_RAND) ignores nlopt_force_stop
+//   (its loop tests only NLopt's evaluation count and time): it gets NLopt's maxeval and maxtime from
+//   the run's budget, and after an observer stop it runs on to them, evaluating nothing.
 
 #include <cstdint>
 #include <string>
@@ -33,8 +37,9 @@
 
 namespace tb {
 
-/// NLopt's maxeval for global algorithms when nothing else bounds the run (named choice).
+/// NLopt's maxeval when nothing else bounds the run (named choices).
 inline constexpr std::int64_t kDefaultGlobalMaxeval = 10000;
+inline constexpr std::int64_t kDefaultLocalMaxeval = 100000;
 
 struct NloptOptions {
   std::string algorithm = "LN_COBYLA";  ///< the NLopt name (default: takes every kind of constraint, no derivatives)

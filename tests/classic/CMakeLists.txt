@@ -1,5 +1,6 @@
 add_executable(classic_tests
   unconstrained_functions_test.cpp
+  derivatives_test.cpp
   pressure_vessel_test.cpp
   spring_test.cpp
   registration_test.cpp

@@ -1,4 +1,5 @@
 add_executable(core_tests
+  derivative_handle_test.cpp
   options_test.cpp
   problem_handle_test.cpp
   seeding_test.cpp

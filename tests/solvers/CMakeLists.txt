@@ -1,4 +1,5 @@
 add_executable(solver_tests
+  adapters_test.cpp
   firefly_test.cpp
   solver_contract_test.cpp
 )

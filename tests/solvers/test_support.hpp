@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bench/registration.hpp"
+#include "solvers/nlopt/nlopt_solver.hpp"
 
 namespace tb::test {
 
@@ -24,6 +25,34 @@ inline const SolverRegistry& solvers() {
     return s;
   }();
   return r;
+}
+
+/// One spec per registered solver, and for NLopt one per algorithm of the installed NLopt: what the
+/// contract tests run over.
+inline std::vector<std::string> all_solver_specs() {
+  std::vector<std::string> specs;
+  for (const auto& e : solvers().entries()) {
+    if (e.name == "nlopt") {
+      for (const auto& a : nlopt_algorithm_names()) specs.push_back("nlopt:algorithm=" + a);
+    } else if (e.name == "restarts") {
+      specs.push_back("restarts:solver=nlopt:algorithm=LN_BOBYQA");
+      specs.push_back("restarts:solver=ipopt");
+    } else {
+      specs.push_back(e.name);
+    }
+  }
+  return specs;
+}
+
+/// Whether tb::solve() must refuse `solver` on `model` (its capabilities do not fit the problem).
+inline bool must_refuse(const Solver& solver, const AnyModel& model) {
+  const Capabilities c = solver.capabilities();
+  const ProblemInfo& info = model.info();
+  if (c.needs_model_derivatives && !model.has_derivatives()) return true;
+  if (c.needs_residuals && !model.has_residuals()) return true;
+  if (info.n_eq > 0 && !c.native_equality && !c.penalty_constraints) return true;
+  if (info.n_ineq > 0 && !c.native_inequality && !c.penalty_constraints) return true;
+  return false;
 }
 
 /// One run, seeded as `tunebench solve` seeds it.
