@@ -23,9 +23,12 @@ void print_summary(const Result& r, std::uint64_t campaign_seed) {
   for (std::size_t i = 0; i < r.metrics.size() && i < r.metric_names.size(); ++i) {
     std::printf("  %-24s %.6g\n", r.metric_names[i].c_str(), r.metrics[i]);
   }
-  std::printf("evaluations  %lld (failed %lld, gradients %lld), %lld iterations\n",
+  std::printf("evaluations  %lld (failed %lld, gradients %lld, finite-difference gradients %lld), %lld iterations\n",
               static_cast<long long>(r.evaluations), static_cast<long long>(r.failed_evaluations),
-              static_cast<long long>(r.gradient_evaluations), static_cast<long long>(r.iterations));
+              static_cast<long long>(r.gradient_evaluations), static_cast<long long>(r.finite_difference_gradients),
+              static_cast<long long>(r.iterations));
+  std::printf("equivalents  %.6g evaluations (derivatives priced at the problem's derivative_cost)\n",
+              r.evaluation_equivalents);
   std::printf("wall time    %.4f s\n", r.wall_seconds);
 }
 

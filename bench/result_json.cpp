@@ -33,6 +33,8 @@ nlohmann::json result_to_json(const Result& r, std::uint64_t campaign_seed) {
   j["evaluations"] = r.evaluations;
   j["constraint_evaluations"] = r.constraint_evaluations;
   j["gradient_evaluations"] = r.gradient_evaluations;
+  j["finite_difference_gradients"] = r.finite_difference_gradients;
+  j["evaluation_equivalents"] = r.evaluation_equivalents;
   j["failed_evaluations"] = r.failed_evaluations;
   j["diverged_evaluations"] = r.diverged_evaluations;
   j["iterations"] = r.iterations;

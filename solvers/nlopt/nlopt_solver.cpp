@@ -130,14 +130,35 @@ struct CallbackData {
   /// its arithmetic stays finite until it checks the stop flag (LN_NEWUOA_BOUND spent 20 s in its
   /// subproblem on +HUGE_VAL before it did).
   double last_f = 0.0;
+  /// Watchdog: requests in a row that the memo answered (the same point again and again). A library
+  /// that only re-asks for one point costs no evaluation, so the run's budget would never stop it.
+  std::int64_t same_point_streak = 0;
+  bool stalled = false;
 
-  CallbackData(Problem& p, FiniteDifferences fd) : problem(p), cache(p, fd) {}
+  /// scale=box: NLopt works on u in [0, 1]^n, x = lower + u (upper - lower); d/du = width d/dx.
+  bool scaled = false;
+  std::vector<double> lower, width;
+
+  CallbackData(Problem& p, FiniteDifferences fd, bool box_scaled)
+      : problem(p), cache(p, fd), scaled(box_scaled), lower(p.info().lower), width(p.dim(), 1.0) {
+    for (std::size_t i = 0; i < width.size(); ++i) width[i] = p.info().upper[i] - p.info().lower[i];
+  }
+  double chain(std::size_t j) const { return scaled ? width[j] : 1.0; }
 
   const EvalRecord& at(const double* x_in, bool with_derivatives) {
     const std::size_t n = problem.dim();
     x.assign(x_in, x_in + n);
+    if (scaled) {
+      for (std::size_t i = 0; i < n; ++i) x[i] = lower[i] + x[i] * width[i];
+    }
     clamp_to_bounds(problem.info(), x);
+    const std::int64_t hits_before = cache.hits();
     const EvalRecord& r = cache.at(x, with_derivatives);
+    same_point_streak = cache.hits() > hits_before ? same_point_streak + 1 : 0;
+    if (same_point_streak > kMaxSamePointRequests) {
+      stalled = true;
+      throw std::runtime_error("stalled");  // kept by the guard; reported as a solver failure
+    }
     if (with_derivatives && !r.eval.failed && (!all_finite(cache.gradient()) || !all_finite(cache.jacobian()))) {
       bad_derivatives = r.index;
       throw std::runtime_error("non-finite derivative");  // kept by the guard; reported as a solver failure
@@ -158,7 +179,9 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
     }
     f = r.eval.f;
     d.last_f = f;
-    if (grad) std::copy(d.cache.gradient().begin(), d.cache.gradient().end(), grad);
+    if (grad) {
+      for (unsigned j = 0; j < n; ++j) grad[j] = d.cache.gradient()[j] * d.chain(j);
+    }
   });
   if (!ok) {
     d.stop();
@@ -179,7 +202,7 @@ void constraints(unsigned m, double* result, unsigned n, const double* x, double
       result[i] = r.eval.failed ? HUGE_VAL : r.eval.c[first + i];
       if (!grad) continue;
       for (unsigned j = 0; j < n; ++j) {
-        grad[i * n + j] = r.eval.failed ? 0.0 : d.cache.jacobian()[(first + i) * n + j];
+        grad[i * n + j] = r.eval.failed ? 0.0 : d.cache.jacobian()[(first + i) * n + j] * d.chain(j);
       }
     }
   });
@@ -207,7 +230,9 @@ double scalar_constraint(unsigned n, const double* x, double* grad, void* p) {
       return;
     }
     value = r.eval.c[sc.row];
-    if (grad) std::copy_n(d.cache.jacobian().begin() + static_cast<std::ptrdiff_t>(sc.row * n), n, grad);
+    if (grad) {
+      for (unsigned j = 0; j < n; ++j) grad[j] = d.cache.jacobian()[sc.row * n + j] * d.chain(j);
+    }
   });
   if (!ok) {
     d.stop();
@@ -241,6 +266,9 @@ void NloptOptions::bind(OptionBinder& b) {
   locals.insert(locals.begin(), "default");
   b.add_choice("local", local, locals,
                "local algorithm of AUGLAG*, MLSL* (default: LN_COBYLA; LD_MMA for LD_AUGLAG* and GD_MLSL*)");
+  b.add_choice("scale", scale, {"box", "none"},
+               "box: NLopt works on [0,1]^n mapped linearly onto the bounds (steps and xtol_rel in box units); "
+               "none: on the problem's own variables");
   b.add("xtol_rel", xtol_rel, "relative tolerance on x (0 = off)", {.min = 0});
   b.add("ftol_rel", ftol_rel, "relative tolerance on f (0 = off)", {.min = 0});
   b.add("initial_step", initial_step, "initial step as a fraction of each box width (0 = NLopt's default)",
@@ -289,11 +317,18 @@ SolverReport NloptSolver::run(Problem& problem, const RunContext& context) {
 
   OptPtr opt(nlopt_create(alg.id, n), &nlopt_destroy);
   if (!opt) throw std::runtime_error("nlopt_create(" + alg.name + ") failed");
-  CallbackData data(problem, options_.local_options.finite_differences());
+  const bool scaled = options_.scale == "box";
+  CallbackData data(problem, options_.local_options.finite_differences(), scaled);
   data.opt = opt.get();
-
-  check(nlopt_set_lower_bounds(opt.get(), info.lower.data()), opt.get(), "set_lower_bounds");
-  check(nlopt_set_upper_bounds(opt.get(), info.upper.data()), opt.get(), "set_upper_bounds");
+  if (scaled) {
+    for (unsigned i = 0; i < n; ++i) x[i] = (x[i] - info.lower[i]) / data.width[i];
+    const std::vector<double> zeros(n, 0.0), ones(n, 1.0);
+    check(nlopt_set_lower_bounds(opt.get(), zeros.data()), opt.get(), "set_lower_bounds");
+    check(nlopt_set_upper_bounds(opt.get(), ones.data()), opt.get(), "set_upper_bounds");
+  } else {
+    check(nlopt_set_lower_bounds(opt.get(), info.lower.data()), opt.get(), "set_lower_bounds");
+    check(nlopt_set_upper_bounds(opt.get(), info.upper.data()), opt.get(), "set_upper_bounds");
+  }
   check(nlopt_set_min_objective(opt.get(), objective, &data), opt.get(), "set_min_objective");
   const double ctol = 0.1 * info.feasibility_tol;
   if (info.n_eq > 0) {
@@ -329,7 +364,7 @@ SolverReport NloptSolver::run(Problem& problem, const RunContext& context) {
     check(nlopt_set_ftol_rel(o, options_.ftol_rel), o, "set_ftol_rel");
     if (options_.initial_step > 0.0) {
       std::vector<double> dx(n);
-      for (unsigned i = 0; i < n; ++i) dx[i] = options_.initial_step * (info.upper[i] - info.lower[i]);
+      for (unsigned i = 0; i < n; ++i) dx[i] = options_.initial_step * (scaled ? 1.0 : info.upper[i] - info.lower[i]);
       check(nlopt_set_initial_step(o, dx.data()), o, "set_initial_step");
     }
   };
@@ -374,6 +409,12 @@ SolverReport NloptSolver::run(Problem& problem, const RunContext& context) {
   const std::string counts = " after " + std::to_string(calls) + " NLopt objective calls (" +
                              std::to_string(data.cache.hits()) + " of " + std::to_string(data.cache.requests()) +
                              " point requests answered from the memo)";
+  if (data.stalled) {
+    rep.reason = StopReason::solver_failure;
+    rep.message = "stopped: NLopt asked for the same point " + std::to_string(kMaxSamePointRequests) +
+                  " times in a row without evaluating another (stalled; " + result_name(res) + ")" + counts;
+    return rep;
+  }
   if (data.bad_derivatives > 0) {
     rep.reason = StopReason::solver_failure;
     rep.message = "stopped: the problem returned a non-finite derivative at evaluation " +

@@ -3,6 +3,12 @@
 // (nlopt_algorithm_to_string: LN_COBYLA, LD_SLSQP, GN_ISRES, AUGLAG, G_MLSL, ...), through NLopt's C
 // interface (the C++ wrapper throws on ROUNDOFF_LIMITED and FORCED_STOP and hides user exceptions).
 //
+// - Variables: NLopt works on the problem's own variables (scale=none, the default: NLopt as it is
+//   normally called), or with scale=box on the unit box mapped linearly onto the bounds. A quasi-Newton
+//   method starts with the identity as Hessian: on stage 2 (gains of order 10^2-10^3, RMS errors of
+//   order 10^-4 m) SLSQP's first step in the raw variables is ~1e-7 and meets xtol_rel at once, while
+//   with scale=box it reaches the optimum. On the classic problems scale=box is not better (SLSQP
+//   stops after one step on rosenbrock from some starts), so it is an option, not the default.
 // - Bounds are passed as box bounds (the only way NLopt keeps them, nlopt#443), and every point NLopt
 //   hands over is clamped into the box before it is evaluated (BOBYQA can exceed a bound by round-off,
 //   nlopt#625; LN_NEWUOA ignores bounds altogether).
@@ -18,6 +24,8 @@
 // - Budget and observer stops, and any exception in a callback, force NLopt to stop (nlopt_force_stop)
 //   and are rethrown unchanged after nlopt_optimize returns. A point whose evaluation failed is given
 //   to NLopt as +HUGE_VAL (zero gradient). The result is the handle's best point, never NLopt's.
+// - A watchdog ends a run in which NLopt asks for the same point kMaxSamePointRequests times in a row
+//   (LD_AUGLAG's MMA did so on pressure_vessel with scale=box: 200000 requests, 4 evaluations).
 // - Every nlopt_result maps to a StopReason, with NLopt's name in the message (ROUNDOFF_LIMITED counts
 //   as converged, as its maintainer says it is "not really failing", nlopt#550).
 // - A run with neither a budget nor `maxeval` is capped: global algorithms ignore xtol/ftol
@@ -40,12 +48,20 @@ namespace tb {
 /// NLopt's maxeval when nothing else bounds the run (named choices).
 inline constexpr std::int64_t kDefaultGlobalMaxeval = 10000;
 inline constexpr std::int64_t kDefaultLocalMaxeval = 100000;
+/// Watchdog: NLopt asking for the same point this many times in a row (answered by the memo, so no
+/// evaluation is spent and no budget can stop it) ends the run as a solver failure. Normal use asks 1 +
+/// (number of constraint functions) times per point.
+inline constexpr std::int64_t kMaxSamePointRequests = 1000;
 
 struct NloptOptions {
   std::string algorithm = "LN_COBYLA";  ///< the NLopt name (default: takes every kind of constraint, no derivatives)
   /// Local algorithm of AUGLAG, AUGLAG_EQ, G_MLSL, G_MLSL_LDS (which need one; "default" means LN_COBYLA,
   /// NLopt's own derivative-free default) and optionally of LN/LD_AUGLAG(_EQ), GN/GD_MLSL(_LDS).
   std::string local = "default";
+  /// box: NLopt sees u in [0, 1]^n, x = lower + u (upper - lower) (gradients by the chain rule), so that
+  /// variables of very different physical scale (gains of 10^2 and 10^3, durations of 10^-3 s) get
+  /// comparable steps; none: the problem's own variables.
+  std::string scale = "none";
   double xtol_rel = 1e-8;      ///< relative tolerance on x (0 = off)
   double ftol_rel = 0.0;       ///< relative tolerance on f (0 = off)
   double initial_step = 0.0;   ///< initial step as a fraction of each variable's box width (0 = NLopt's default)

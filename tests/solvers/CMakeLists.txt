@@ -2,6 +2,8 @@ add_executable(solver_tests
   adapters_test.cpp
   firefly_test.cpp
   solver_contract_test.cpp
+  stage1_epigraph_test.cpp
+  stage2_gradient_test.cpp
 )
 target_link_libraries(solver_tests PRIVATE tunebench_cli GTest::gtest_main)
 gtest_discover_tests(solver_tests)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -36,7 +37,8 @@ struct Case {
   std::string solver;
   std::string problem;
   double tol;          ///< on |f - f*| / max(1, |f*|); the published f* are given to 5-8 digits
-  int need = 5;        ///< successes required among seeds 1..5
+  int need = 10;       ///< successes required among the seeds
+  int seeds = 10;      ///< campaign seeds 1..seeds (start=random: each starts elsewhere)
   std::int64_t budget = 20000;
 };
 
@@ -45,7 +47,7 @@ void expect_reaches(const Case& c) {
   const double fstar = known_optimum(c.problem);
   int ok = 0;
   std::string log;
-  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(c.seeds); ++seed) {
     tb::Budget b;
     b.max_evaluations = c.budget;
     const tb::Result r = tb::test::run(c.problem, c.solver, seed, b);
@@ -57,98 +59,103 @@ void expect_reaches(const Case& c) {
     log += line;
   }
   EXPECT_GE(ok, c.need) << log;
+  if (std::getenv("TB_PRINT_RATES")) std::printf("RATE %d/%d %s on %s\n", ok, c.seeds, c.solver.c_str(), c.problem.c_str());
 }
 
-// Gradient-based local algorithms, from random starts. Published optima carry 5 significant digits
-// for spring and pressure_vessel: tolerances of 1e-6 relative are below what those digits resolve, so
-// those cases use 2e-5 (the computed optima of docs/classic-problems.md are within it).
+// Gradient-based local algorithms, from random starts (10 seeds). Published optima carry 5 significant
+// digits for spring and pressure_vessel: tolerances of 1e-6 relative are below what those digits
+// resolve, so those cases use 2e-5 (the computed optima of docs/classic-problems.md are within it).
+// The number of seeds that must succeed is about 80 % of the number observed when the test was written
+// (in the comments): the runs are deterministic, the margin allows for changed seeds (a run's seed
+// hashes the solver's canonical spec) and library versions, and the rate is what the algorithm class
+// allows from random starts (hs071 is non-convex; spring has several local optima).
 TEST(AdapterOptima, GradientBasedLocalAlgorithms) {
   const std::vector<Case> cases = {
-      {"ipopt", "sphere:dim=5", 1e-10},
-      {"ipopt", "rosenbrock:dim=2", 1e-10},
-      // hs071 is non-convex: from seed 5 Ipopt ends at another KKT point (f = 27.146). From the
-      // standard start x0 = (1, 5, 5, 1) it reaches f*.
-      {"ipopt", "hs071", 1e-8, 4},
-      {"ipopt:start=problem", "hs071", 1e-8},
-      {"ipopt", "pressure_vessel", 2e-5},
-      {"ipopt", "spring", 2e-5},
-      {"nlopt:algorithm=LD_SLSQP", "sphere:dim=5", 1e-10},
-      {"nlopt:algorithm=LD_SLSQP", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=LD_SLSQP", "hs071", 1e-6},
-      // NLopt 2.7.1's SLSQP stops early on pressure_vessel (nlopt#552/#514, fixed only in >= 2.8):
-      // within 2 %, not 1e-6; from seed 2 it stops 1.3 % above.
-      {"nlopt:algorithm=LD_SLSQP", "pressure_vessel", 2e-2},
-      {"nlopt:algorithm=LD_SLSQP", "spring", 2e-5, 3},  // a local optimum 0.2 % above from seed 3
-      {"nlopt:algorithm=LD_MMA", "sphere:dim=5", 1e-10},
-      {"nlopt:algorithm=LD_MMA", "rosenbrock:dim=2", 1e-8},
-      // From seed 4 MMA reports NLOPT_XTOL_REACHED after 8 calls at f = 180540 (its inner dual step).
-      {"nlopt:algorithm=LD_MMA", "pressure_vessel", 2e-5, 4},
-      {"nlopt:algorithm=LD_MMA", "spring", 2e-5},
-      {"nlopt:algorithm=LD_CCSAQ", "pressure_vessel", 2e-5},
-      {"nlopt:algorithm=LD_CCSAQ", "spring", 2e-5, 3},  // seeds 4, 5: stops after ~40 calls at 0.0211, 0.0201
-      {"nlopt:algorithm=LD_LBFGS", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=LD_TNEWTON_PRECOND_RESTART", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=LD_VAR2", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=LD_AUGLAG_EQ", "pressure_vessel", 2e-5},
-      {"nlopt:algorithm=AUGLAG,local=LD_LBFGS", "hs071", 2e-6},
-      {"nlopt:algorithm=AUGLAG,local=LD_LBFGS", "pressure_vessel", 2e-5},
-      {"ceres", "sphere:dim=5", 1e-12},
-      {"ceres", "rosenbrock:dim=2", 1e-12},
-      {"ceres", "rosenbrock:dim=3", 1e-12},
+      {"ipopt", "sphere:dim=5", 1e-10, 9},                // observed 10/10
+      {"ipopt", "rosenbrock:dim=2", 1e-10, 9},            // 10/10
+      {"ipopt", "hs071", 1e-8, 6},                        // 8/10: another KKT point (f = 27.146) otherwise
+      {"ipopt:start=problem", "hs071", 1e-8, 10},         // 10/10 from the standard start (1, 5, 5, 1)
+      {"ipopt", "pressure_vessel", 2e-5, 9},              // 10/10
+      {"ipopt", "spring", 2e-5, 9},                       // 10/10
+      {"nlopt:algorithm=LD_SLSQP", "sphere:dim=5", 1e-10, 9},      // 10/10
+      {"nlopt:algorithm=LD_SLSQP", "rosenbrock:dim=2", 1e-10, 9},  // 10/10
+      {"nlopt:algorithm=LD_SLSQP", "hs071", 1e-6, 5},              // 7/10
+      // NLopt 2.7.1's SLSQP stops early on pressure_vessel (nlopt#514, fixed only in >= 2.9.1): within
+      // 2e-5 from 3 of 10 starts, within 5 % from 8 of 10 (up to 22 % above otherwise).
+      {"nlopt:algorithm=LD_SLSQP", "pressure_vessel", 2e-5, 2},
+      {"nlopt:algorithm=LD_SLSQP", "pressure_vessel", 5e-2, 6},
+      {"nlopt:algorithm=LD_SLSQP", "spring", 2e-5, 7},             // 9/10
+      {"nlopt:algorithm=LD_MMA", "sphere:dim=5", 1e-10, 9},        // 10/10
+      {"nlopt:algorithm=LD_MMA", "rosenbrock:dim=2", 1e-8, 9},     // 10/10
+      {"nlopt:algorithm=LD_MMA", "pressure_vessel", 2e-5, 5},      // 7/10: XTOL_REACHED after ~8 calls otherwise
+      {"nlopt:algorithm=LD_MMA", "spring", 2e-5, 5},               // 7/10
+      {"nlopt:algorithm=LD_CCSAQ", "pressure_vessel", 2e-5, 9},    // 10/10
+      {"nlopt:algorithm=LD_CCSAQ", "spring", 2e-5, 1},             // 2/10: stops after ~40 calls at 0.02-0.09
+      {"nlopt:algorithm=LD_LBFGS", "rosenbrock:dim=2", 1e-10, 9},  // 10/10
+      {"nlopt:algorithm=LD_TNEWTON_PRECOND_RESTART", "rosenbrock:dim=2", 1e-10, 9},  // 10/10
+      {"nlopt:algorithm=LD_VAR2", "rosenbrock:dim=2", 1e-10, 9},   // 10/10
+      {"nlopt:algorithm=LD_AUGLAG_EQ", "pressure_vessel", 2e-5, 4},            // 6/10
+      {"nlopt:algorithm=AUGLAG,local=LD_LBFGS", "hs071", 2e-6, 9},             // 10/10
+      {"nlopt:algorithm=AUGLAG,local=LD_LBFGS", "pressure_vessel", 2e-5, 9},   // 10/10
+      {"ceres", "sphere:dim=5", 1e-12, 9},      // 10/10
+      {"ceres", "rosenbrock:dim=2", 1e-12, 9},  // 10/10
+      {"ceres", "rosenbrock:dim=3", 1e-12, 9},  // 10/10
   };
   for (const auto& c : cases) expect_reaches(c);
 }
 
 TEST(AdapterOptima, DerivativeFreeLocalAlgorithms) {
   const std::vector<Case> cases = {
-      {"nlopt:algorithm=LN_COBYLA", "sphere:dim=5", 1e-8},
-      {"nlopt:algorithm=LN_COBYLA", "hs071", 1e-6, 4},  // seed 5: another KKT point (f = 32.94)
-      {"nlopt:algorithm=LN_COBYLA", "pressure_vessel", 2e-5},
-      {"nlopt:algorithm=LN_COBYLA", "spring", 2e-5, 3},
-      {"nlopt:algorithm=LN_BOBYQA", "rosenbrock:dim=2", 1e-10},
-      // LN_NEWUOA ignores the bounds; the adapter clamps, so outside the box it sees a flat function,
-      // on which it stalls from seed 5.
-      {"nlopt:algorithm=LN_NEWUOA", "rosenbrock:dim=2", 1e-10, 4},
-      {"nlopt:algorithm=LN_NEWUOA_BOUND", "rosenbrock:dim=2", 1e-8},
-      {"nlopt:algorithm=LN_PRAXIS", "rosenbrock:dim=2", 1e-10},
-      // Nelder-Mead and Sbplx stall at a bound from some random starts with NLopt's default initial step.
-      {"nlopt:algorithm=LN_NELDERMEAD", "rosenbrock:dim=2", 1e-10, 3},
-      {"nlopt:algorithm=LN_SBPLX", "rosenbrock:dim=2", 1e-10, 3},
-      {"nlopt:algorithm=LN_AUGLAG_EQ", "hs071", 1e-6},
-      {"nlopt:algorithm=LN_AUGLAG_EQ", "pressure_vessel", 2e-5},
-      {"nlopt:algorithm=LN_AUGLAG_EQ", "spring", 2e-5},
-      {"nlopt:algorithm=AUGLAG,local=LN_BOBYQA", "hs071", 2e-6},  // ends 1e-6 infeasible, f 1e-6 below f*
+      {"nlopt:algorithm=LN_COBYLA", "sphere:dim=5", 1e-8, 6},      // 8/10
+      {"nlopt:algorithm=LN_COBYLA", "hs071", 1e-6, 4},             // 5/10 (other KKT points, f = 27.1, 32.9)
+      {"nlopt:algorithm=LN_COBYLA", "pressure_vessel", 2e-5, 7},   // 9/10
+      {"nlopt:algorithm=LN_COBYLA", "spring", 2e-5, 5},            // 7/10
+      {"nlopt:algorithm=LN_BOBYQA", "rosenbrock:dim=2", 1e-10, 9},  // 10/10
+      // LN_NEWUOA ignores the bounds; the adapter clamps, so outside the box it sees a flat function.
+      {"nlopt:algorithm=LN_NEWUOA", "rosenbrock:dim=2", 1e-10, 6},        // 8/10
+      {"nlopt:algorithm=LN_NEWUOA_BOUND", "rosenbrock:dim=2", 1e-8, 7},   // 9/10
+      {"nlopt:algorithm=LN_PRAXIS", "rosenbrock:dim=2", 1e-10, 9},        // 10/10
+      // Nelder-Mead stalls at a bound from some random starts with NLopt's default initial step.
+      {"nlopt:algorithm=LN_NELDERMEAD", "rosenbrock:dim=2", 1e-10, 4},    // 6/10
+      {"nlopt:algorithm=LN_SBPLX", "rosenbrock:dim=2", 1e-10, 8},         // 10/10
+      {"nlopt:algorithm=LN_AUGLAG_EQ", "hs071", 1e-6, 9},                 // 10/10
+      {"nlopt:algorithm=LN_AUGLAG_EQ", "pressure_vessel", 2e-5, 9},       // 10/10
+      {"nlopt:algorithm=LN_AUGLAG_EQ", "spring", 2e-5, 6},                // 8/10
+      {"nlopt:algorithm=AUGLAG,local=LN_BOBYQA", "hs071", 2e-6, 7},       // 9/10
   };
   for (const auto& c : cases) expect_reaches(c);
 }
 
-// Global algorithms within 20000 evaluations (they ignore xtol/ftol and spend the budget).
+// Global algorithms within 20000 evaluations (they ignore xtol/ftol and spend the budget), 5 seeds.
 TEST(AdapterOptima, GlobalAlgorithms) {
+  auto g = [](std::string solver, std::string problem, double tol, int need) {
+    return Case{std::move(solver), std::move(problem), tol, need, 5};
+  };
   const std::vector<Case> cases = {
-      {"nlopt:algorithm=GN_DIRECT_L", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=GN_DIRECT_L_RAND", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=GN_ORIG_DIRECT", "rosenbrock:dim=2", 1e-6},
-      {"nlopt:algorithm=GN_ORIG_DIRECT", "pressure_vessel", 2e-2},
-      {"nlopt:algorithm=GN_CRS2_LM", "rosenbrock:dim=2", 1e-6, 4},  // seed 5: the population collapses at 0.056
-      {"nlopt:algorithm=GN_ISRES", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=GN_ISRES", "hs071", 2e-2},
-      {"nlopt:algorithm=GN_ISRES", "pressure_vessel", 2e-2},
-      {"nlopt:algorithm=GN_ISRES", "spring", 1e-4},
-      {"nlopt:algorithm=GN_ESCH", "sphere:dim=5", 1e-4},
-      {"nlopt:algorithm=GD_MLSL", "rosenbrock:dim=2", 1e-8},
-      {"nlopt:algorithm=G_MLSL,local=LN_BOBYQA", "rosenbrock:dim=2", 1e-10},
-      {"nlopt:algorithm=GD_STOGO_RAND", "rosenbrock:dim=2", 1e-10},
+      g("nlopt:algorithm=GN_DIRECT_L", "rosenbrock:dim=2", 1e-10, 5),        // deterministic
+      g("nlopt:algorithm=GN_DIRECT_L_RAND", "rosenbrock:dim=2", 1e-10, 4),   // 5/5
+      g("nlopt:algorithm=GN_ORIG_DIRECT", "rosenbrock:dim=2", 1e-6, 5),      // deterministic
+      g("nlopt:algorithm=GN_ORIG_DIRECT", "pressure_vessel", 2e-2, 5),       // deterministic, 1.2 % above
+      g("nlopt:algorithm=GN_CRS2_LM", "rosenbrock:dim=2", 1e-6, 2),          // 6/10: the population collapses
+      g("nlopt:algorithm=GN_ISRES", "rosenbrock:dim=2", 1e-10, 4),           // 10/10
+      g("nlopt:algorithm=GN_ISRES", "hs071", 2e-2, 3),                       // 7/10
+      g("nlopt:algorithm=GN_ISRES", "pressure_vessel", 2e-2, 3),             // 9/10
+      g("nlopt:algorithm=GN_ISRES", "spring", 1e-4, 3),                      // 8/10
+      g("nlopt:algorithm=GN_ESCH", "sphere:dim=5", 1e-4, 4),                 // 10/10
+      g("nlopt:algorithm=GD_MLSL", "rosenbrock:dim=2", 1e-8, 4),             // 10/10
+      g("nlopt:algorithm=G_MLSL,local=LN_BOBYQA", "rosenbrock:dim=2", 1e-10, 4),  // 10/10
+      g("nlopt:algorithm=GD_STOGO_RAND", "rosenbrock:dim=2", 1e-10, 4),      // 10/10
       // AGS is NLopt's own "unstable when dimension > 5"; in 2 dimensions it gets within 1 %.
-      {"nlopt:algorithm=GN_AGS", "rosenbrock:dim=2", 1e-2},
+      g("nlopt:algorithm=GN_AGS", "rosenbrock:dim=2", 1e-2, 5),              // deterministic
   };
   for (const auto& c : cases) expect_reaches(c);
 }
 
 TEST(AdapterOptima, RestartsFindTheGlobalOptimumWhereSingleRunsMissIt) {
-  // From seed 3 a single SLSQP run ends at a local optimum of spring 0.2 % above f* (see above); with
-  // restarts within 2000 evaluations every seed reaches the optimum.
-  expect_reaches({"restarts:solver=nlopt:algorithm=LD_SLSQP", "spring", 2e-5, 5, 2000});
-  expect_reaches({"restarts:solver=nlopt:algorithm=LN_SBPLX", "rosenbrock:dim=2", 1e-10, 5, 5000});
+  // A single SLSQP run misses spring's optimum from 1 of 10 starts, Nelder-Mead rosenbrock's from 4 of 10 (above);
+  // restarted within 2000 evaluations every seed reaches it.
+  expect_reaches({"restarts:solver=nlopt:algorithm=LD_SLSQP", "spring", 2e-5, 10, 10, 2000});
+  expect_reaches({"restarts:solver=nlopt:algorithm=LN_NELDERMEAD", "rosenbrock:dim=2", 1e-10, 10, 10, 5000});
 }
 
 // ---------------------------------------------------------------------------------------------------
