@@ -16,9 +16,10 @@ namespace {
 
 const std::vector<double> kUniformH(17, 6.0 / 17.0);
 
-tb::traj::Stage1Settings epigraph_settings() {
+tb::traj::Stage1Settings epigraph_settings(const char* objective = "paper") {
   tb::traj::Stage1Settings s;
   s.form = "epigraph";
+  s.objective = objective;
   return s;
 }
 
@@ -75,6 +76,32 @@ void BM_Stage1EpigraphEvaluateWithDerivatives(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Stage1EpigraphEvaluateWithDerivatives)->Unit(benchmark::kMicrosecond);
+
+// The epigraph form on the 1 ms grid (objective=peak): 5 + 2 x 6001 constraints.
+void BM_Stage1EpigraphPeakEvaluate(benchmark::State& state) {
+  const tb::traj::Stage1Model model(epigraph_settings("peak"));
+  const std::vector<double> x = model.info().x0;
+  tb::Evaluation out;
+  for (auto _ : state) {
+    model.evaluate(x, out);
+    benchmark::DoNotOptimize(out.c.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Stage1EpigraphPeakEvaluate)->Unit(benchmark::kMicrosecond);
+
+void BM_Stage1EpigraphPeakEvaluateWithDerivatives(benchmark::State& state) {
+  const tb::traj::Stage1Model model(epigraph_settings("peak"));
+  const tb::ProblemInfo info = model.info();
+  tb::Evaluation out;
+  std::vector<double> g(info.dim()), jac(info.n_constraints() * info.dim());
+  for (auto _ : state) {
+    model.evaluate_with_derivatives(info.x0, out, g, jac);
+    benchmark::DoNotOptimize(jac.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_Stage1EpigraphPeakEvaluateWithDerivatives)->Unit(benchmark::kMicrosecond);
 
 // Only the spline construction (knots, collocation system, LU, power-basis conversion).
 void BM_TchBuild(benchmark::State& state) {

@@ -517,7 +517,9 @@ tb::ProblemInfo Stage1Model::info() const {
   info.x0 = x0_;
   // t(evaluate_with_derivatives) / t(evaluate) - 1, from bench/benchmarks/stage1_benchmark
   // (BM_Stage1EvaluateWithDerivatives against BM_Stage1Evaluate, docs/trajectory.md).
-  info.derivative_cost = epigraph() ? kEpigraphDerivativeCost : kMaxFormDerivativeCost;
+  info.derivative_cost = !epigraph()                       ? kMaxFormDerivativeCost
+                         : settings_.objective == "peak" ? kEpigraphPeakDerivativeCost
+                                                         : kEpigraphPaperDerivativeCost;
   return info;
 }
 

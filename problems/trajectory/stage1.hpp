@@ -114,10 +114,14 @@ void to_json(nlohmann::ordered_json& j, const TrajectoryMetrics& m);
 /// The same object as text, keys in the order above (indent < 0: one line).
 std::string to_json_string(const TrajectoryMetrics& m, int indent = 2);
 
-/// Measured extra cost of the derivatives, t(evaluate_with_derivatives) / t(evaluate) - 1
-/// (bench/benchmarks/stage1_benchmark; ProblemInfo::derivative_cost).
-inline constexpr double kMaxFormDerivativeCost = 1.0;
-inline constexpr double kEpigraphDerivativeCost = 1.0;
+/// Measured extra cost of the derivatives, t(evaluate_with_derivatives) / t(evaluate) - 1, the
+/// ProblemInfo::derivative_cost of servo.stage1: medians of 5 repetitions of
+/// bench/benchmarks/stage1_benchmark (CPU time, Release, at the uniform timing): max form 121 us /
+/// 26.2 us = 4.6; epigraph form 140 us / 26.9 us = 5.2 (objective paper: 61 grid points) and
+/// 2120 us / 76 us = 27.9 (objective peak: 6001 points, a 12007 x 18 Jacobian).
+inline constexpr double kMaxFormDerivativeCost = 3.6;
+inline constexpr double kEpigraphPaperDerivativeCost = 4.2;
+inline constexpr double kEpigraphPeakDerivativeCost = 26.9;
 
 /// The stage-1 timing problem as a tb::ProblemModel ("servo.stage1").
 ///

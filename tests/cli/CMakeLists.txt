@@ -44,3 +44,22 @@ tunebench_cli_test(trajectory_nonpositive_h 2 "h\\[0\\]"
                    trajectory --h -1,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35)
 tunebench_cli_test(table1_uniform 0 "Max acceleration"
                    table1 --h 0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826 --out table1_out)
+
+# Gradient solvers and adapters (issue 9): the evaluate command, the NLopt algorithm list, refusals.
+tunebench_cli_test(list_solvers_nlopt_algorithms 0 "algorithm  \\(one of GN_DIRECT\\|.*LD_SLSQP.*\\|GN_ESCH"
+                   list solvers --details)
+tunebench_cli_test(list_problems_features 0 "servo.stage1.*\\[derivatives\\]" list problems)
+tunebench_cli_test(evaluate_gradient_json 0 "\"f\": 16.0.*\"derivatives\": \"model.*\"gradient\": \\[[^]]*12.0"
+                   evaluate --problem hs071 --x 1,5,5,1 --gradient --json)
+tunebench_cli_test(evaluate_finite_differences 0 "finite differences \\(central; the problem has no derivatives\\)"
+                   evaluate --problem servo.stage2:trajectory=poly7 --x 200,4000,150 --gradient --fd central)
+tunebench_cli_test(evaluate_out_of_bounds 2 "N_coils = 16 is outside its bounds \\[2, 15\\]"
+                   evaluate --problem spring --x 0.05,0.3,16)
+tunebench_cli_test(evaluate_wrong_count 2 "2 values, but problem 'hs071' has 4 variables" evaluate --problem hs071 --x 1,2)
+tunebench_cli_test(solve_ipopt 0 "Ipopt Solve_Succeeded" solve --problem hs071 --solver ipopt:start=problem)
+tunebench_cli_test(solve_epigraph_slsqp 0 "status       success"
+                   solve --problem servo.stage1:form=epigraph --solver nlopt:algorithm=LD_SLSQP --seed 1)
+tunebench_cli_test(error_nlopt_no_constraints 2 "equality constraints: LN_COBYLA"
+                   solve --problem hs071 --solver nlopt:algorithm=LD_LBFGS)
+tunebench_cli_test(error_ceres_no_residuals 2 "which Ceres serves: sphere, rosenbrock, servo.stage2"
+                   solve --problem spring --solver ceres)
