@@ -85,13 +85,7 @@ ActiveSet scan_active_impl(const PiecewisePolynomial& pp, const UniformGrid& gri
   std::size_t k = 0;
   for (std::size_t j = 0; j < np; ++j) {
     const bool last = (j + 1 == np);
-    const double t1 = pp.breaks[j + 1];
-    std::size_t k_end = k;
-    if (last) {
-      k_end = grid.n_regular;
-    } else {
-      while (k_end < grid.n_regular && static_cast<double>(k_end) * step < t1) ++k_end;
-    }
+    const std::size_t k_end = piece_grid_end(pp, grid, j, k);
     for (; k < k_end; ++k) visit(j, static_cast<double>(k) * step, false);
     if (last && grid.has_end) visit(j, grid.end_s, true);
   }
@@ -145,13 +139,7 @@ void scan_pp_fixed(const PiecewisePolynomial& pp, const UniformGrid& grid, bool 
   for (std::size_t j = 0; j < np; ++j) {
     const bool last = (j + 1 == np);
     const double t0 = pp.breaks[j];
-    const double t1 = pp.breaks[j + 1];
-    std::size_t k_end = k;
-    if (last) {
-      k_end = grid.n_regular;
-    } else {
-      while (k_end < grid.n_regular && static_cast<double>(k_end) * step < t1) ++k_end;
-    }
+    const std::size_t k_end = detail::piece_grid_end(pp, grid, j, k);
     const double* c = pp.coeffs.data() + j * static_cast<std::size_t>(Pd + 1);
     double cv[Pd > 0 ? Pd : 1], ca[Pd > 1 ? Pd - 1 : 1];
     for (int r = 0; r < Pd; ++r) cv[r] = (r + 1) * c[r + 1];

@@ -46,6 +46,19 @@ T integral_a2(int P, std::span<const T> breaks, std::span<const T> coeffs) {
   return total;
 }
 
+/// The grid points of piece j in a scan of the grid piece by piece: the regular points k * step with k
+/// in [k_begin, returned end), i.e. those before the piece's right break; the last piece takes every
+/// remaining regular point (and the end point, when the grid has one). The value scan and scan_active
+/// both use it, so they assign every grid point to the same piece.
+inline std::size_t piece_grid_end(const PiecewisePolynomial& pp, const UniformGrid& grid, std::size_t j,
+                                  std::size_t k_begin) {
+  if (j + 1 == pp.n_pieces()) return grid.n_regular;
+  const double t1 = pp.breaks[j + 1];
+  std::size_t k_end = k_begin;
+  while (k_end < grid.n_regular && static_cast<double>(k_end) * grid.step_s < t1) ++k_end;
+  return k_end;
+}
+
 /// A grid point at which a metric is attained: its piece, its time (a regular grid point k * step),
 /// or the end of the trajectory (at_end: t = duration, which depends on h).
 struct ActivePoint {

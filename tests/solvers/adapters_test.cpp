@@ -395,6 +395,17 @@ TEST(AdapterFiniteDifferences, GradientSolversRunOnModelsWithoutDerivatives) {
   }
 }
 
+TEST(AdapterCeres, ALinearLeastSquaresProblemTakesOneGaussNewtonStep) {
+  // sphere's residuals r = x are linear: with the exact Jacobian one (Levenberg-Marquardt, nearly
+  // Gauss-Newton) step lands on the minimiser, so Ceres needs the start, the step and its
+  // convergence checks: at most 5 evaluations (a wrong Jacobian, even one scaled by 0.9, needs many).
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const tb::Result r = tb::test::run("sphere:dim=5", "ceres", seed);
+    EXPECT_LT(r.f, 1e-20);
+    EXPECT_LE(r.evaluations, 5) << r.message;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Ipopt specifics
 
