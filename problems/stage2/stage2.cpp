@@ -1,5 +1,6 @@
 #include "problems/stage2/stage2.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -49,20 +50,37 @@ Stage2Model::Stage2Model(Stage2Options options, std::shared_ptr<const traj::Traj
       servo::SampledReference::of(*reference_, options_.servo.controller.Ts));
   if (!samples_->problem.empty()) throw InputError("problem 'servo.stage2': reference: " + samples_->problem);
   info_.n_residuals = samples_->samples.size();
+  info_.residuals_cover_constraints = true;  // see evaluate_residuals()
+  // Start point: the empirical gains of [10] (200, 5000, 150), clipped into the box (the paper box's Kd
+  // ends at 4100).
+  const servo::Gains e = servo::Gains::empirical();
+  const double g0[3] = {e.Kp_1s, e.Kd_Nsm, e.lambda_1s};
+  for (std::size_t i = 0; i < 3; ++i) info_.x0.push_back(std::clamp(g0[i], info_.lower[i], info_.upper[i]));
+  // One derivative pass (ceres::Jet through the simulation) costs 2.3 evaluations in the paper box:
+  // bench/benchmarks/servo_benchmark, BM_Gradient_Poly7_Empirical against BM_Cycle_Poly7_Empirical.
+  info_.derivative_cost = 1.3;
 }
 
 servo::SimResult Stage2Model::simulate(std::span<const double> x, bool record_series) const {
-  servo::Gains g;
-  g.Kp_1s = x[0];
-  g.Kd_Nsm = x[1];
-  g.lambda_1s = x[2];
   servo::SimOptions sim = options_.sim;
   sim.record_series = record_series;
-  return servo::simulate(options_.servo.plant, options_.servo.controller, g, *samples_, sim);
+  return servo::simulate(options_.servo.plant, options_.servo.controller, gains_at(x), *samples_, sim);
 }
 
-void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {
-  const servo::SimResult r = simulate(x, false);
+servo::Gains Stage2Model::gains_at(std::span<const double> x) { return {x[0], x[1], x[2]}; }
+
+double Stage2Model::objective(const servo::SimResult& r) const {
+  if (!r.failed) return r.rms_error_m;
+  // A run that diverged counts every sample it did not reach as an error of the stroke L (the largest
+  // error the model admits, y in [0, L]): the objective then decreases the longer the run survives,
+  // like the stability constraint, and matches the residuals of evaluate_residuals().
+  const double n = static_cast<double>(r.samples_done);
+  const double N1 = static_cast<double>(info_.n_residuals);
+  const double L = options_.servo.plant.L;
+  return std::sqrt((r.rms_error_m * r.rms_error_m * n + (N1 - n) * L * L) / N1);
+}
+
+void Stage2Model::fill(const servo::SimResult& r, Evaluation& out) const {
   const double T = r.duration_s;
   const double survived = r.failed ? r.failure_time_s.value_or(0.0) : T;
   out.metrics = {r.rms_error_m, r.max_error_m, r.rms_u_V,   r.max_abs_u_V, r.max_flow_chamber1_m3s,
@@ -74,7 +92,7 @@ void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {
     out.f = std::numeric_limits<double>::quiet_NaN();
     return;
   }
-  out.f = r.rms_error_m;
+  out.f = objective(r);
   out.c.assign(1, T > 0.0 ? 1.0 - survived / T : 0.0);
   if (r.diverged) {
     out.diverged = true;
@@ -82,13 +100,43 @@ void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const {
   }
 }
 
-void Stage2Model::residuals(std::span<const double> x, std::span<double> r) const {
-  const servo::SimResult sim = simulate(x, true);
+void Stage2Model::evaluate(std::span<const double> x, Evaluation& out) const { fill(simulate(x, false), out); }
+
+void Stage2Model::evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                            std::span<double> jac_c) const {
+  servo::GainDerivatives d;
+  const servo::SimResult r = servo::simulate_with_derivatives(options_.servo.plant, options_.servo.controller,
+                                                              gains_at(x), *samples_, options_.sim, d);
+  fill(r, out);
+  if (out.failed) return;
+  // f = sqrt((n rms^2 + (N+1-n) L^2) / (N+1)): df = n rms d(rms) / ((N+1) f); for a full run df = d(rms).
+  const double n = static_cast<double>(r.samples_done), N1 = static_cast<double>(info_.n_residuals);
+  const double k = out.f > 0.0 ? n * r.rms_error_m / (N1 * out.f) : 0.0;
+  for (std::size_t i = 0; i < 3; ++i) grad_f[i] = k * d.rms_error_m[i];
+  // The stability constraint 1 - t_fail / T is piecewise constant in the gains (t_fail moves by whole
+  // substeps): its derivative is 0 wherever it exists.
+  for (double& v : jac_c) v = 0.0;
+}
+
+void Stage2Model::evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                                     std::span<double> jac_r) const {
+  servo::GainDerivatives d;
+  servo::SimOptions sim = options_.sim;
+  sim.record_series = true;
+  const bool jacobian = !jac_r.empty();
+  const servo::SimResult res = servo::simulate_with_derivatives(options_.servo.plant, options_.servo.controller,
+                                                                gains_at(x), *samples_, sim, d, jacobian);
+  fill(res, out);
   const double scale = 1.0 / std::sqrt(static_cast<double>(r.size()));
-  const std::size_t n = std::min(r.size(), sim.series.e_m.size());
-  for (std::size_t k = 0; k < n; ++k) r[k] = sim.series.e_m[k] * scale;
-  // Samples a failed simulation did not reach stay NaN: the handle's caller sees a failed evaluation.
-  for (std::size_t k = n; k < r.size(); ++k) r[k] = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = std::min(r.size(), res.series.e_m.size());
+  // r_k = e_k / sqrt(N + 1), so that |r| = f; samples a diverged run did not reach count as the stroke
+  // L (see objective()), with zero derivative.
+  for (std::size_t k = 0; k < r.size(); ++k) r[k] = (k < n ? res.series.e_m[k] : options_.servo.plant.L) * scale;
+  if (jacobian) {
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      for (std::size_t i = 0; i < 3; ++i) jac_r[k * 3 + i] = k < d.e_m.size() ? d.e_m[k][i] * scale : 0.0;
+    }
+  }
 }
 
 }  // namespace tb::stage2

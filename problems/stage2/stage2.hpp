@@ -3,15 +3,18 @@
 //
 //   variables  (Kp [1/s], Kd [N s/m], lambda [1/s]); bounds "paper" Kp in [15, 250], Kd in [500, 4100],
 //              lambda in [30, 350], or "wide" (SPEC section 8) [1, 2000] x [100, 50000] x [1, 3000]
-//   f          RMS tracking error over one cycle on the controller samples (paper eq. 23) [m]
+//   f          RMS tracking error over one cycle on the controller samples (paper eq. 23) [m]; for a run
+//              that diverged, the unreached samples count as an error of the stroke L
 //   c[0]       stability: 1 - t_fail / T, 0 for a run that completes the cycle (inequality <= 0), so
 //              that every constraint-aware solver ranks diverging gains by how long they survive
 //   metrics    max |e|, RMS u, peak |u|, peak chamber flows, pressure ranges, integration work
 //              (stage2_metric_names())
 //   residuals  r_k = e(t_k) / sqrt(N + 1), k = 0..N, so that sum r_k^2 = f^2 (least-squares form)
 // A simulation that diverges or leaves the physical range is data, not a crash and not a failed
-// evaluation: f is the RMS error over the samples it reached, c[0] > 0, and Evaluation::diverged is
-// set (the handle counts it). Only settings that cannot be simulated at all fail the evaluation.
+// evaluation: f counts the samples it did not reach as an error of L, c[0] > 0, and
+// Evaluation::diverged is set (the handle counts it). Only settings that cannot be simulated at all
+// fail the evaluation. Derivatives: exact (servo::simulate_with_derivatives), what is returned at the
+// model's kinks is stated in problems/servo/scalar_jet.hpp.
 
 #include <memory>
 #include <span>
@@ -53,19 +56,31 @@ class Stage2Model {
   Stage2Model(Stage2Options options, std::shared_ptr<const traj::Trajectory> reference, std::string name);
   ProblemInfo info() const { return info_; }
   void evaluate(std::span<const double> x, Evaluation& out) const;
-  void residuals(std::span<const double> x, std::span<double> r) const;
+  /// evaluate() plus exact derivatives (forward-mode AD through the simulation): grad_f (3 entries) and
+  /// the stability constraint's row (0: it is piecewise constant in the gains).
+  void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
+                                 std::span<double> jac_c) const;
+  /// evaluate() and the residuals r_k = e_k / sqrt(N + 1) (n_residuals entries; |r| = f), with their
+  /// exact Jacobian (n_residuals x 3, row-major) when jac_r is non-empty.
+  void evaluate_residuals(std::span<const double> x, Evaluation& out, std::span<double> r,
+                          std::span<double> jac_r) const;
   /// The full simulation at gains x (for reports and figures), with the per-sample series if asked.
   servo::SimResult simulate(std::span<const double> x, bool record_series) const;
   const traj::Trajectory& reference() const { return *reference_; }
   const Stage2Options& options() const { return options_; }
 
  private:
+  static servo::Gains gains_at(std::span<const double> x);
+  double objective(const servo::SimResult& r) const;
+  void fill(const servo::SimResult& r, Evaluation& out) const;
+
   Stage2Options options_;
   std::shared_ptr<const traj::Trajectory> reference_;
   std::shared_ptr<const servo::SampledReference> samples_;  ///< reference_ at the controller's samples
   ProblemInfo info_;
 };
 static_assert(ProblemModel<Stage2Model>);
+static_assert(HasDerivatives<Stage2Model>);
 static_assert(HasResiduals<Stage2Model>);
 
 }  // namespace tb::stage2

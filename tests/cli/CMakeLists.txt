@@ -52,3 +52,23 @@ add_test(NAME cli.paper_reproduces_committed_results
          COMMAND bash -c "rm -rf paper_regression && '$<TARGET_FILE:tunebench>' paper --out paper_regression --no-plots > paper_regression.log 2>&1 || { cat paper_regression.log; exit 1; }; /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/compare_tables.py' paper_regression '${PROJECT_SOURCE_DIR}/results/paper' --rtol 1e-4 --readme '${PROJECT_SOURCE_DIR}/README.md'"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.paper_reproduces_committed_results PROPERTIES LABELS slow TIMEOUT 600)
+# Gradient solvers and adapters (issue 9): the evaluate command, the NLopt algorithm list, refusals.
+tunebench_cli_test(list_solvers_nlopt_algorithms 0 "algorithm  \\(one of GN_DIRECT\\|.*LD_SLSQP.*\\|GN_ESCH"
+                   list solvers --details)
+tunebench_cli_test(list_problems_features 0 "servo.stage1.*\\[derivatives\\]" list problems)
+tunebench_cli_test(evaluate_gradient_json 0 "\"f\": 16.0.*\"derivatives\": \"model.*\"gradient\": \\[[^]]*12.0"
+                   evaluate --problem hs071 --x 1,5,5,1 --gradient --json)
+# Stage 2's gradient comes from the model (AD through the simulation); the finite-difference fallback
+# for models without derivatives is covered by the core unit tests.
+tunebench_cli_test(evaluate_stage2_gradient 0 "derivatives  model \\(evaluate_with_derivatives\\)"
+                   evaluate --problem servo.stage2:trajectory=poly7 --x 200,4000,150 --gradient)
+tunebench_cli_test(evaluate_out_of_bounds 2 "N_coils = 16 is outside its bounds \\[2, 15\\]"
+                   evaluate --problem spring --x 0.05,0.3,16)
+tunebench_cli_test(evaluate_wrong_count 2 "2 values, but problem 'hs071' has 4 variables" evaluate --problem hs071 --x 1,2)
+tunebench_cli_test(solve_ipopt 0 "Ipopt Solve_Succeeded" solve --problem hs071 --solver ipopt:start=problem)
+tunebench_cli_test(solve_epigraph_slsqp 0 "status       success"
+                   solve --problem servo.stage1:form=epigraph --solver nlopt:algorithm=LD_SLSQP --seed 1)
+tunebench_cli_test(error_nlopt_no_constraints 2 "equality constraints: LN_COBYLA"
+                   solve --problem hs071 --solver nlopt:algorithm=LD_LBFGS)
+tunebench_cli_test(error_ceres_no_residuals 2 "which Ceres serves: sphere, rosenbrock, servo.stage2"
+                   solve --problem spring --solver ceres)
