@@ -45,6 +45,15 @@ nlohmann::json result_to_json(const Result& r, std::uint64_t campaign_seed) {
   }
   j["trace_columns"] = {"evaluation", "best_f", "best_violation", "elapsed_s"};
   j["trace"] = trace;
+  if (!r.generations.empty()) {
+    nlohmann::json gens = nlohmann::json::array();
+    for (const auto& g : r.generations) {
+      gens.push_back({g.generation, g.evaluations, number(g.cv), number(g.best_move), number(g.best_f),
+                      number(g.best_violation)});
+    }
+    j["generation_columns"] = {"generation", "evaluations", "cv", "best_move", "best_f", "best_violation"};
+    j["generations"] = gens;
+  }
   return j;
 }
 

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/options.hpp"
+#include "core/problem.hpp"
 
 namespace tb {
 
@@ -62,6 +63,7 @@ std::optional<StopReason> PopulationMonitor::after_generation(std::span<const do
     last_move_ = std::numeric_limits<double>::infinity();
   }
   previous_best_.assign(best_normalised.begin(), best_normalised.end());
+  if (log_) log_->record_generation(last_cv_, last_move_);
 
   if (rules_.cv_tol > 0.0 && last_cv_ < rules_.cv_tol) return StopReason::population_cv;
   if (rules_.move_tol > 0.0 && still_ >= rules_.move_window) return StopReason::best_stagnation;

@@ -34,9 +34,12 @@ struct PopulationStopping {
 double coefficient_of_variation(std::span<const double> values, double floor);
 
 /// Feed it once per finished generation.
+class Problem;
+
 class PopulationMonitor {
  public:
-  explicit PopulationMonitor(PopulationStopping rules) : rules_(rules) {}
+  /// With a problem, every generation is also logged in it (Problem::generations()).
+  explicit PopulationMonitor(PopulationStopping rules, Problem* log = nullptr) : rules_(rules), log_(log) {}
   /// values: the population's (penalised) objective values; best_normalised: the best point so far in
   /// [0,1]^d. Returns the reason to stop, if any criterion is met.
   std::optional<StopReason> after_generation(std::span<const double> values, std::span<const double> best_normalised);
@@ -46,6 +49,7 @@ class PopulationMonitor {
 
  private:
   PopulationStopping rules_;
+  Problem* log_ = nullptr;
   int generations_ = 0;
   int still_ = 0;
   double last_cv_ = 0.0;

@@ -413,4 +413,15 @@ void Problem::finite_difference_residual_jacobian(std::span<const double> x, std
   ++finite_difference_gradients_;
 }
 
+void Problem::record_generation(double cv, double best_move) {
+  GenerationRecord g;
+  g.generation = static_cast<std::int64_t>(generations_.size()) + 1;
+  g.evaluations = evaluations_;
+  g.cv = cv;
+  g.best_move = best_move;
+  g.best_f = has_best_ ? best_.eval.f : std::numeric_limits<double>::quiet_NaN();
+  g.best_violation = has_best_ ? best_.violation : std::numeric_limits<double>::infinity();
+  generations_.push_back(g);
+}
+
 }  // namespace tb

@@ -147,6 +147,19 @@ struct EvalRecord {
 /// among infeasible ones the lower violation; failed evaluations are worst.
 bool better(const EvalRecord& a, const EvalRecord& b);
 
+/// One generation of a population solver, as the handle logs it (PopulationMonitor::after_generation):
+/// the data of the paper's stopping criteria, so that any threshold of them can be studied afterwards
+/// on a full-budget run ("shadow mode": where would the CV or best-distance rule have stopped?).
+struct GenerationRecord {
+  std::int64_t generation = 0;   ///< 1-based
+  std::int64_t evaluations = 0;  ///< objective evaluations when the generation ended
+  double cv = 0.0;               ///< coefficient of variation of the population's (penalised) values
+  double best_move = 0.0;        ///< distance of the generation's best from the previous one's (normalised
+                                 ///< space; +inf for the first generation)
+  double best_f = 0.0;           ///< the handle's best objective value at that moment
+  double best_violation = 0.0;   ///< and its constraint violation
+};
+
 /// Called whenever the best point improves; return false to stop the run.
 using Observer = std::function<bool(const TracePoint&)>;
 
@@ -212,6 +225,9 @@ class Problem {
   bool has_best() const { return has_best_; }
   const EvalRecord& best() const { return best_; }
   const std::vector<TracePoint>& trace() const { return trace_; }
+  /// Appends a generation to the log (population solvers, through PopulationMonitor).
+  void record_generation(double cv, double best_move);
+  const std::vector<GenerationRecord>& generations() const { return generations_; }
   /// The most recent evaluation (for adapters whose library asks for f and c in separate callbacks).
   const EvalRecord& last() const { return last_; }
 
@@ -247,6 +263,7 @@ class Problem {
   bool last_r_valid_ = false;
   EvalRecord base_;                 ///< the record of x during a finite-difference pass
   std::vector<TracePoint> trace_;
+  std::vector<GenerationRecord> generations_;
 };
 
 /// True when every entry is finite (adapters check derivative outputs with it).

@@ -62,6 +62,7 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
   r.failed_evaluations = problem.failed_evaluations();
   r.diverged_evaluations = problem.diverged_evaluations();
   r.trace = problem.trace();
+  r.generations = problem.generations();
   if (problem.has_best()) {
     const EvalRecord& b = problem.best();
     r.x = b.x;

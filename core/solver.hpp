@@ -88,6 +88,7 @@ struct Result {
   std::int64_t iterations = 0;
   double wall_seconds = 0.0;
   std::vector<TracePoint> trace;
+  std::vector<GenerationRecord> generations;  ///< population solvers: one record per generation
 };
 
 /// Checks capabilities against the problem (InputError when they do not fit), runs the solver, turns a

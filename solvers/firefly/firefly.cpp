@@ -119,7 +119,7 @@ SolverReport FireflySolver::run(Problem& problem, const RunContext& context) {
   }
   Rng rng(context.seed);
   Evaluator eval(problem, o.constraints);
-  PopulationMonitor monitor(o.stopping);
+  PopulationMonitor monitor(o.stopping, &problem);
   generations_ = 0;
 
   std::vector<Firefly> pop(n);

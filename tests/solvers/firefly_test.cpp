@@ -59,6 +59,26 @@ TEST(Firefly, SequentialSweepMovesEachFireflyTowardEveryBrighterOne) {
   }
 }
 
+// Every generation is logged in the handle with the data of the paper's stopping criteria, so that a
+// full-budget run tells where a CV or best-distance rule would have stopped (shadow mode).
+TEST(Firefly, EveryGenerationIsLoggedWithTheStoppingCriteriaData) {
+  const auto r = tb::test::run("sphere:dim=3", "firefly:population=10,max_generations=7", 4);
+  ASSERT_EQ(r.generations.size(), 7u);
+  for (std::size_t i = 0; i < r.generations.size(); ++i) {
+    const auto& g = r.generations[i];
+    EXPECT_EQ(g.generation, static_cast<std::int64_t>(i) + 1);
+    EXPECT_GE(g.cv, 0.0);
+    if (i == 0) EXPECT_TRUE(std::isinf(g.best_move));
+    if (i > 0) {
+      EXPECT_GT(g.evaluations, r.generations[i - 1].evaluations);
+      EXPECT_LE(g.best_f, r.generations[i - 1].best_f);  // the handle's best never gets worse
+      EXPECT_TRUE(std::isfinite(g.best_move));
+    }
+  }
+  EXPECT_EQ(r.generations.back().evaluations, r.evaluations);
+  EXPECT_EQ(r.generations.back().best_f, r.f);
+}
+
 TEST(Firefly, SameSeedIsBitwiseIdenticalAnotherSeedDiffers) {
   for (const char* variant : {"sequential", "synchronous"}) {
     const std::string solver = std::string("firefly:variant=") + variant + ",max_generations=20";
