@@ -5,7 +5,6 @@ add_library(tunebench_cli
   cmd_simulate.cpp
   cmd_solve.cpp
   registration.cpp
-  output_file.cpp
   paper_report.cpp
   result_json.cpp
   stage1_source.cpp

@@ -12,7 +12,7 @@
 #include <memory>
 
 #include "bench/commands.hpp"
-#include "bench/output_file.hpp"
+#include "core/output_file.hpp"
 #include "bench/paper_report.hpp"
 #include "bench/registration.hpp"
 #include "bench/result_json.hpp"
@@ -34,7 +34,8 @@ namespace fs = std::filesystem;
 // One CSV of per-sample columns; all series have the same length (the samples simulated).
 void write_columns(const fs::path& path, const std::vector<std::string>& names,
                    const std::vector<const std::vector<double>*>& cols) {
-  std::ofstream out = open_output(path.string());
+  OutputFile file(path);
+  std::ostream& out = file.stream();
   for (std::size_t i = 0; i < names.size(); ++i) out << (i ? "," : "") << names[i];
   out << '\n';
   std::size_t n = cols.empty() ? 0 : cols[0]->size();
@@ -47,6 +48,27 @@ void write_columns(const fs::path& path, const std::vector<std::string>& names,
     }
     out << '\n';
   }
+  file.commit();
+}
+
+// `--out DIR` may be replaced when it does not exist, is empty, or holds an earlier run (its
+// command.txt starts with "tunebench paper"). Anything else is refused, so that a mistyped --out
+// (".", a home folder) never deletes a user's files.
+void check_replaceable(const fs::path& dir) {
+  std::error_code ec;
+  const auto st = fs::symlink_status(dir, ec);
+  if (ec || !fs::exists(st)) return;
+  if (!fs::is_directory(fs::status(dir, ec))) {
+    throw InputError("paper: --out '" + dir.string() + "' exists and is not a folder");
+  }
+  if (fs::is_empty(dir, ec) && !ec) return;
+  std::ifstream in(dir / "command.txt");
+  std::string first;
+  std::getline(in, first);
+  if (first.rfind("tunebench paper", 0) == 0) return;
+  throw InputError("paper: --out '" + dir.string() +
+                   "' is a folder that does not hold an earlier `tunebench paper` run (no command.txt written by "
+                   "it); refusing to replace it: give another --out, or empty or remove that folder");
 }
 
 servo::SimResult simulate_with(const stage2::Stage2Model& model, const servo::Gains& g) {
@@ -64,10 +86,15 @@ int run_paper(const PaperArgs& args) {
   (void)solvers.make(args.solver);
   (void)solvers.make(args.stage1_solver);
 
-  const fs::path out(args.out_dir);
+  // The run is built in a fresh sibling folder and swapped in for --out at the end, in one step: --out
+  // holds the earlier complete run until then, and an error or an interrupt leaves it untouched.
+  const fs::path final_out(args.out_dir);
+  check_replaceable(final_out);
+  StagedDirectory staged(final_out);
+  const fs::path out = staged.path();
   std::error_code ec;
   fs::create_directories(out / "runs", ec);
-  if (ec) throw InputError("paper: cannot create output directory '" + out.string() + "': " + ec.message());
+  if (ec) throw InputError("paper: cannot create folder '" + (out / "runs").string() + "': " + ec.message());
 
   const stage2::Stage2Options s2opt;
   const auto poly7 = std::make_shared<traj::Poly7Trajectory>();
@@ -137,13 +164,15 @@ int run_paper(const PaperArgs& args) {
     if (fs::exists("/usr/bin/python3") && fs::exists(script)) {
       const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out.string() + "'";
       plotted = std::system(cmd.c_str()) == 0;
-      if (!plotted) std::fprintf(stderr, "paper: warning: the figure script failed; the CSV data are kept in %s\n", out.c_str());
+      if (!plotted) std::fprintf(stderr, "paper: warning: the figure script failed; the CSV data are kept in %s\n", final_out.c_str());
     } else {
       std::fprintf(stderr, "paper: warning: /usr/bin/python3 or %s not found; figures not drawn (data kept)\n", script.c_str());
     }
   }
+  check_replaceable(final_out);  // again: the folder may have changed during the run
+  staged.commit();
   std::cout << t1.markdown() << '\n' << t2.markdown() << '\n';
-  std::cout << "paper: wrote " << out.string() << (plotted ? " (tables, figure data, figures, report.md)\n" : " (tables, figure data, report.md)\n");
+  std::cout << "paper: wrote " << final_out.string() << (plotted ? " (tables, figure data, figures, report.md)\n" : " (tables, figure data, report.md)\n");
   return 0;
 }
 

@@ -6,11 +6,12 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "bench/commands.hpp"
-#include "bench/output_file.hpp"
+#include "core/output_file.hpp"
 #include "bench/paper_report.hpp"
 #include "bench/stage1_source.hpp"
 #include "core/options.hpp"
@@ -85,12 +86,18 @@ int run_simulate(const SimulateArgs& args) {
   const std::string bad = cfg.validate();
   if (!bad.empty()) throw InputError("simulate: " + bad);
   sim.record_series = !args.csv_path.empty();
+  if (!args.csv_path.empty()) check_output_path(args.csv_path);
 
   const auto ref = reference_from(args.trajectory);
   const servo::SimResult r = servo::simulate(cfg.plant, cfg.controller, {g[0], g[1], g[2]}, *ref, sim);
+  // A failed CSV write must not lose the metrics: they are printed anyway, then the error is reported.
+  std::optional<InputError> csv_error;
   if (!args.csv_path.empty()) {
-    std::ofstream out = open_output(args.csv_path);
-    servo::write_csv(out, r);
+    try {
+      write_output_file(args.csv_path, [&](std::ostream& out) { servo::write_csv(out, r); });
+    } catch (const InputError& e) {
+      csv_error = e;
+    }
   }
   if (args.json) {
     std::cout << servo::to_json(r).dump(2) << '\n';
@@ -105,6 +112,7 @@ int run_simulate(const SimulateArgs& args) {
                 r.p2_max_Pa);
     std::printf("sim time     %.3f ms\n", 1e3 * r.sim_seconds);
   }
+  if (csv_error) throw *csv_error;
   return r.failed ? 3 : 0;
 }
 
@@ -116,6 +124,7 @@ int run_trajectory(const TrajectoryArgs& args) {
   for (const auto& s : args.settings) kv.push_back(split_setting(s));
   binder.apply(kv);
   settings.validate();
+  if (!args.csv_path.empty()) check_output_path(args.csv_path);
 
   std::unique_ptr<traj::Trajectory> t;
   traj::TrajectoryMetrics m;

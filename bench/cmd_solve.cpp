@@ -1,9 +1,11 @@
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "bench/commands.hpp"
 #include "bench/registration.hpp"
 #include "bench/result_json.hpp"
+#include "core/output_file.hpp"
 
 namespace tb::cli {
 namespace {
@@ -37,6 +39,7 @@ int run_solve(const SolveArgs& args) {
   ProblemRegistry problems("problem");
   register_problems(problems);
 
+  if (!args.save_path.empty()) check_output_path(args.save_path);  // before the run, not after it
   AnyModel model = problems.make(args.problem);
   std::unique_ptr<Solver> solver = solvers.make(args.solver);
   Budget budget;
@@ -46,13 +49,22 @@ int run_solve(const SolveArgs& args) {
   const Result r = solve_seeded(*solver, model, budget, args.seed);
 
   const nlohmann::json j = result_to_json(r, args.seed);
-  if (!args.save_path.empty()) save_json(j, args.save_path);
+  // A failed save must not lose the result: it is printed anyway, then the error is reported.
+  std::optional<InputError> save_error;
+  if (!args.save_path.empty()) {
+    try {
+      save_json(j, args.save_path);
+    } catch (const InputError& e) {
+      save_error = e;
+    }
+  }
   if (args.json) {
     std::cout << j.dump(2) << '\n';
   } else {
     print_summary(r, args.seed);
-    if (!args.save_path.empty()) std::printf("saved        %s\n", args.save_path.c_str());
+    if (!args.save_path.empty() && !save_error) std::printf("saved        %s\n", args.save_path.c_str());
   }
+  if (save_error) throw *save_error;
   return r.status == Status::failure ? 3 : 0;
 }
 

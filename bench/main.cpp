@@ -3,6 +3,10 @@
 // 3 the run produced no usable point.
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "bench/commands.hpp"
@@ -10,6 +14,9 @@
 
 int main(int argc, char** argv) {
   using namespace tb::cli;
+  // A write beyond a file-size limit (ulimit -f) then fails with EFBIG, which the output code reports
+  // with the file's name, instead of killing the process with SIGXFSZ and leaving a temporary file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"tunebench: benchmarks of optimizers on simulation-based engineering problems"};
   app.require_subcommand(1);
 
@@ -70,23 +77,34 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  int status = 0;
   try {
-    if (*list) return run_list(list_args);
-    if (*solve) return run_solve(solve_args);
-    if (*simulate) return run_simulate(sim_args);
-    if (*trajectory) return run_trajectory(traj_args);
-    if (*table1) return run_table1(t1_args);
+    if (*list) status = run_list(list_args);
+    if (*solve) status = run_solve(solve_args);
+    if (*simulate) status = run_simulate(sim_args);
+    if (*trajectory) status = run_trajectory(traj_args);
+    if (*table1) status = run_table1(t1_args);
     if (*paper) {
       paper_args.command_line = "tunebench";
       for (int i = 1; i < argc; ++i) paper_args.command_line += std::string(" ") + argv[i];
-      return run_paper(paper_args);
+      status = run_paper(paper_args);
     }
   } catch (const tb::InputError& e) {
+    status = 2;
     std::cerr << "tunebench: error: " << e.what() << '\n';
-    return 2;
   } catch (const std::exception& e) {
+    status = 1;
     std::cerr << "tunebench: internal error: " << e.what() << '\n';
-    return 1;
   }
-  return 0;
+  // What was printed must have arrived: a write error on standard output (a full disk, a closed
+  // descriptor) is an error too, never a silent exit 0.
+  errno = 0;
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    const int err = errno;  // of the failed write (later successful calls leave errno alone)
+    std::cerr << "tunebench: error: cannot write to standard output" << (err ? std::string(": ") + std::strerror(err) : "")
+              << '\n';
+    if (status == 0) status = 2;
+  }
+  return status;
 }

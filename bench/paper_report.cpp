@@ -6,7 +6,7 @@
 #include <functional>
 #include <numeric>
 
-#include "bench/output_file.hpp"
+#include "core/output_file.hpp"
 #include "core/options.hpp"
 
 namespace tb::cli {
@@ -49,7 +49,8 @@ std::size_t representative_run(const std::vector<PaperSeedRun>& runs) {
 }
 
 void write_runs_csv(const std::filesystem::path& path, const std::vector<PaperSeedRun>& runs) {
-  std::ofstream out = open_output(path.string());
+  OutputFile file(path);
+  std::ostream& out = file.stream();
   out << "seed,stage1_status,stage1_stop_reason,stage1_objective_ms2,stage1_violation,stage1_evaluations,"
          "tch_max_abs_a_ms2,tch_max_abs_v_ms,tch_max_flow_extend_m3s,tch_max_flow_retract_m3s,"
          "stage2_status,stage2_stop_reason,Kp_1s,Kd_Nsm,lambda_1s,stage2_evaluations,stage2_failed_evaluations,"
@@ -70,6 +71,7 @@ void write_runs_csv(const std::filesystem::path& path, const std::vector<PaperSe
         << r.optimized.rms_u_V << ',' << reduction_percent(r) << ',' << r.paper_gains.rms_error_m << ','
         << r.paper_gains.max_error_m << ',' << r.paper_gains.rms_u_V << '\n';
   }
+  file.commit();
 }
 
 Table table1(const std::vector<PaperSeedRun>& runs, const traj::TrajectoryMetrics& poly7, const servo::SimResult& poly7_sim) {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "bench/output_file.hpp"
+#include "core/output_file.hpp"
 #include "core/options.hpp"
 
 namespace tb {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "bench/output_file.hpp"
+#include "core/output_file.hpp"
 
 namespace tb {
 namespace {

@@ -3,6 +3,7 @@ add_library(tunebench_core
   budget.cpp
   constraint_handling.cpp
   options.cpp
+  output_file.cpp
   population_stopping.cpp
   problem.cpp
   seeding.cpp

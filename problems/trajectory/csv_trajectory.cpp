@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "core/options.hpp"
+#include "core/output_file.hpp"
 #include "problems/trajectory/grid.hpp"
 
 namespace tb::traj {
@@ -158,7 +159,9 @@ RefSample CsvTrajectory::at(double t_s) const {
           hermite(a_[i], j_[i], a_[i + 1], j_[i + 1], h, tau), j_[i] + tau * (j_[i + 1] - j_[i])};
 }
 
-void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s) {
+namespace {
+
+void write_rows(const Trajectory& trajectory, std::ostream& out, double step_s) {
   const UniformGrid grid = make_grid(trajectory.duration_s(), step_s);
   out << "t_s,q_m,v_ms,a_ms2,j_ms3\n";
   char buf[160];
@@ -174,15 +177,19 @@ void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s) {
     *p++ = '\n';
     out.write(buf, p - buf);
   }
+}
+
+}  // namespace
+
+void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s) {
+  write_rows(trajectory, out, step_s);
   if (!out) throw std::runtime_error("write_csv: the output stream failed");
 }
 
 void write_csv(const Trajectory& trajectory, const std::string& path, double step_s) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  write_csv(trajectory, out, step_s);
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  tb::OutputFile file(path);
+  write_rows(trajectory, file.stream(), step_s);
+  file.commit();
 }
 
 }  // namespace tb::traj

@@ -47,7 +47,8 @@ class CsvTrajectory final : public Trajectory {
 /// itself if it is not on the grid; see grid.hpp), shortest round-trip decimal numbers.
 /// std::invalid_argument for step_s <= 0; std::runtime_error if the stream fails.
 void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s = 1e-3);
-/// The same into a file (std::runtime_error naming the file if it cannot be written).
+/// The same into a file, written atomically (core/output_file.hpp): tb::InputError naming the file if
+/// it cannot be written, and then the file is unchanged.
 void write_csv(const Trajectory& trajectory, const std::string& path, double step_s = 1e-3);
 
 }  // namespace tb::traj

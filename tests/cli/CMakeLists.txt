@@ -44,3 +44,39 @@ tunebench_cli_test(trajectory_nonpositive_h 2 "h\\[0\\]"
                    trajectory --h -1,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35)
 tunebench_cli_test(table1_uniform 0 "Max acceleration"
                    table1 --h 0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826 --out table1_out)
+
+# Output that cannot be written (issue 14): exit 2, a message naming the file and the reason, no result
+# lost (the result is still printed), the earlier file kept.
+function(tunebench_cli_stdout_test name exit match stdout)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND} "-DCMD=$<TARGET_FILE:tunebench>;${ARGN}" -DEXIT=${exit} "-DMATCH=${match}"
+                   -DSTDOUT=${stdout} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+endfunction()
+tunebench_cli_test(write_simulate_csv_full 2 "cannot write '/dev/full': No space left on device"
+                   simulate --trajectory poly7 --csv /dev/full)
+tunebench_cli_test(write_solve_save_full 2 "status       success.*cannot write '/dev/full': No space left on device"
+                   solve --problem sphere:dim=2 --solver firefly:max_generations=2 --save /dev/full)
+tunebench_cli_test(write_save_missing_folder 2 "cannot write 'no_such_folder/r.json': folder 'no_such_folder' does not exist"
+                   solve --problem sphere:dim=2 --solver firefly:max_generations=2 --save no_such_folder/r.json)
+tunebench_cli_test(write_trajectory_csv_missing_folder 2 "cannot write '/nonexistent/x.csv': folder '/nonexistent' does not exist"
+                   trajectory --poly7 --csv /nonexistent/x.csv)
+tunebench_cli_test(write_csv_is_folder 2 "cannot write '.': it is a folder" simulate --trajectory poly7 --csv .)
+tunebench_cli_stdout_test(write_stdout_full_list 2 "cannot write to standard output: No space left on device" /dev/full
+                          list solvers)
+tunebench_cli_stdout_test(write_stdout_full_simulate 2 "cannot write to standard output: No space left on device" /dev/full
+                          simulate --trajectory poly7 --json)
+find_program(PRLIMIT prlimit)
+if(PRLIMIT)
+  foreach(case "simulate_csv;out.csv;simulate;--trajectory;poly7;--csv;out.csv"
+               "trajectory_csv;out.csv;trajectory;--poly7;--csv;out.csv"
+               "solve_save;r.json;solve;--problem;sphere:dim=2;--solver;firefly:max_generations=50;--save;r.json")
+    list(POP_FRONT case name file)
+    add_test(NAME cli.write_file_size_limit_${name}
+             COMMAND ${CMAKE_COMMAND} "-DCMD=${PRLIMIT};--fsize=1024;$<TARGET_FILE:tunebench>;${case}" -DFILE=${file}
+                     -DDIR=${CMAKE_CURRENT_BINARY_DIR}/fsize_${name} "-DMATCH=cannot write '${file}': File too large \\(the file was left unchanged\\)"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/write_error.cmake)
+  endforeach()
+endif()
+add_test(NAME cli.paper_rerun_replaces_whole
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:tunebench> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/paper_rerun
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/paper_rerun.cmake)

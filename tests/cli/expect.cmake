@@ -1,10 +1,17 @@
 # Runs one tunebench command and checks its exit status and output.
-#   cmake -DCMD="exe;arg;..." -DEXIT=<status> -DMATCH=<regex> [-DWORKDIR=dir] -P expect.cmake
+#   cmake -DCMD="exe;arg;..." -DEXIT=<status> -DMATCH=<regex> [-DWORKDIR=dir] [-DSTDOUT=file] -P expect.cmake
+# STDOUT sends standard output to a file (e.g. /dev/full) instead of capturing it.
 if(NOT DEFINED WORKDIR)
   set(WORKDIR ".")
 endif()
-execute_process(COMMAND ${CMD} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err
-                WORKING_DIRECTORY ${WORKDIR})
+if(DEFINED STDOUT)
+  execute_process(COMMAND ${CMD} RESULT_VARIABLE status OUTPUT_FILE ${STDOUT} ERROR_VARIABLE err
+                  WORKING_DIRECTORY ${WORKDIR})
+  set(out "")
+else()
+  execute_process(COMMAND ${CMD} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  WORKING_DIRECTORY ${WORKDIR})
+endif()
 if(NOT status STREQUAL EXIT)
   message(FATAL_ERROR "exit status ${status}, expected ${EXIT}\nstdout:\n${out}\nstderr:\n${err}")
 endif()

@@ -1,5 +1,6 @@
 add_executable(core_tests
   options_test.cpp
+  output_file_test.cpp
   problem_handle_test.cpp
   seeding_test.cpp
   stopping_test.cpp

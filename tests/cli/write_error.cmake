@@ -1,0 +1,21 @@
+# A write that fails part-way (a file-size limit, as a full disk would) must exit 2 with a message
+# naming the file, keep the earlier file unchanged and leave no temporary file.
+#   cmake -DCMD="exe;arg;..." -DFILE=<name the command writes> -DDIR=<its folder> -DMATCH=<regex> -P write_error.cmake
+file(REMOVE_RECURSE ${DIR})
+file(MAKE_DIRECTORY ${DIR})
+file(WRITE ${DIR}/${FILE} "earlier content\n")
+execute_process(COMMAND ${CMD} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err WORKING_DIRECTORY ${DIR})
+if(NOT status STREQUAL 2)
+  message(FATAL_ERROR "exit status ${status}, expected 2\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+if(NOT "${out}${err}" MATCHES "${MATCH}")
+  message(FATAL_ERROR "output does not match '${MATCH}'\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+file(READ ${DIR}/${FILE} content)
+if(NOT content STREQUAL "earlier content\n")
+  message(FATAL_ERROR "${FILE} was changed by the failed write:\n${content}")
+endif()
+file(GLOB left RELATIVE ${DIR} ${DIR}/* ${DIR}/.*)
+if(NOT left STREQUAL "${FILE}")
+  message(FATAL_ERROR "files left in ${DIR}: ${left} (expected only ${FILE})")
+endif()
