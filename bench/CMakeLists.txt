@@ -1,5 +1,6 @@
 # The tunebench program. The commands are a library so tests can call them in-process.
 add_library(tunebench_cli
+  child_process.cpp
   cmd_list.cpp
   cmd_paper.cpp
   cmd_simulate.cpp
@@ -16,7 +17,8 @@ target_compile_definitions(tunebench_cli PRIVATE TUNEBENCH_SOURCE_DIR="${PROJECT
 target_link_libraries(tunebench_cli PUBLIC tunebench_core tunebench_solvers tunebench_classic tunebench_trajectory
   tunebench_servo tunebench_stage2 nlohmann_json::nlohmann_json)
 
-add_executable(tunebench main.cpp)
-target_link_libraries(tunebench PRIVATE tunebench_cli CLI11::CLI11)
+add_executable(tunebench main.cpp interrupt.cpp)
+find_package(Threads REQUIRED)  # the interrupt-handling thread
+target_link_libraries(tunebench PRIVATE tunebench_cli CLI11::CLI11 Threads::Threads)
 
 add_subdirectory(benchmarks)

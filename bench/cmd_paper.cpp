@@ -5,12 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "bench/child_process.hpp"
 #include "bench/commands.hpp"
 #include "core/output_file.hpp"
 #include "bench/paper_report.hpp"
@@ -162,8 +162,12 @@ int run_paper(const PaperArgs& args) {
   if (args.plots) {
     const std::string script = std::string(TUNEBENCH_SOURCE_DIR) + "/scripts/plot_paper.py";
     if (fs::exists("/usr/bin/python3") && fs::exists(script)) {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out.string() + "'";
-      plotted = std::system(cmd.c_str()) == 0;
+      // An argument vector, no shell: any character of the paths is passed through as it is.
+      try {
+        plotted = run_child({"/usr/bin/python3", script, out.string()}) == 0;
+      } catch (const std::runtime_error& e) {
+        std::fprintf(stderr, "paper: warning: %s\n", e.what());
+      }
       if (!plotted) std::fprintf(stderr, "paper: warning: the figure script failed; the CSV data are kept in %s\n", final_out.c_str());
     } else {
       std::fprintf(stderr, "paper: warning: /usr/bin/python3 or %s not found; figures not drawn (data kept)\n", script.c_str());

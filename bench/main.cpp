@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "bench/commands.hpp"
+#include "bench/interrupt.hpp"
 #include "core/options.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   // A write beyond a file-size limit (ulimit -f) then fails with EFBIG, which the output code reports
   // with the file's name, instead of killing the process with SIGXFSZ and leaving a temporary file.
   std::signal(SIGXFSZ, SIG_IGN);
+  install_interrupt_handling();  // before any thread starts
   CLI::App app{"tunebench: benchmarks of optimizers on simulation-based engineering problems"};
   app.require_subcommand(1);
 
@@ -106,5 +108,6 @@ int main(int argc, char** argv) {
               << '\n';
     if (status == 0) status = 2;
   }
+  finish_interrupt_handling();
   return status;
 }

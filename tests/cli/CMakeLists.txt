@@ -80,3 +80,25 @@ endif()
 add_test(NAME cli.paper_rerun_replaces_whole
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:tunebench> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/paper_rerun
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/paper_rerun.cmake)
+
+# Interrupts (issue 14): SIGINT/SIGTERM exit 128 + signal, stop the plotting child, leave no partial output.
+add_executable(interrupt_driver interrupt_driver.cpp)
+foreach(case paper_compute csv)
+  add_test(NAME cli.interrupt_${case}
+           COMMAND ${CMAKE_COMMAND} -DDRIVER=$<TARGET_FILE:interrupt_driver> -DEXE=$<TARGET_FILE:tunebench>
+                   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/interrupt_${case} -DCASE=${case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+endforeach()
+# The plotting case needs the figure script's Python and matplotlib (scripts/setup.sh installs them).
+execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
+if(no_matplotlib EQUAL 0)
+  add_test(NAME cli.interrupt_paper_plot
+           COMMAND ${CMAKE_COMMAND} -DDRIVER=$<TARGET_FILE:interrupt_driver> -DEXE=$<TARGET_FILE:tunebench>
+                   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/interrupt_paper_plot -DCASE=paper_plot
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+  add_test(NAME cli.paper_no_shell
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:tunebench> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/paper_no_shell
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/paper_no_shell.cmake)
+else()
+  message(STATUS "tunebench: /usr/bin/python3 with matplotlib not found; cli.interrupt_paper_plot and cli.paper_no_shell are not run")
+endif()

@@ -1,0 +1,54 @@
+#include "bench/interrupt.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "bench/child_process.hpp"
+#include "core/output_file.hpp"
+
+namespace tb::cli {
+namespace {
+
+// Held by whichever comes first, the handler (for good: it ends the process) or the end of main.
+std::mutex& final_mutex() {
+  static std::mutex* m = new std::mutex;
+  return *m;
+}
+
+sigset_t handled_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+}  // namespace
+
+void install_interrupt_handling() {
+  const sigset_t set = handled_signals();
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set] {
+    int sig = 0;
+    while (sigwait(&set, &sig) != 0) {
+    }
+    final_mutex().lock();  // main has not finished: this interrupt ends the run
+    stop_children();       // first, so that no child writes into a folder being removed
+    abandon_pending_outputs();
+    std::fprintf(stderr, "tunebench: interrupted by %s: unfinished output removed (finished files are kept)\n",
+                 sigabbrev_np(sig) ? (std::string("SIG") + sigabbrev_np(sig)).c_str() : "a signal");
+    ::_exit(128 + sig);
+  }).detach();
+}
+
+void finish_interrupt_handling() { final_mutex().lock(); }
+
+}  // namespace tb::cli
