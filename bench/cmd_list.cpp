@@ -2,6 +2,7 @@
 
 #include "bench/commands.hpp"
 #include "bench/registration.hpp"
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 
 namespace tb::cli {
@@ -37,7 +38,7 @@ int run_list(const ListArgs& args) {
     register_problems(reg);
     print_entries(reg, args.details);
   } else {
-    throw InputError("list: unknown category '" + args.what + "'; allowed: solvers, problems");
+    throw InputError("list: unknown category " + quote_input(args.what) + "; allowed: solvers, problems");
   }
   return 0;
 }

@@ -79,7 +79,9 @@ servo::SimResult simulate_with(const stage2::Stage2Model& model, const servo::Ga
 }  // namespace
 
 int run_paper(const PaperArgs& args) {
-  if (args.seeds < 1) throw InputError("paper: --seeds must be >= 1, got " + std::to_string(args.seeds));
+  if (args.seeds < 1 || args.seeds > kMaxPaperSeeds) {
+    throw InputError("paper: --seeds must be in [1, " + std::to_string(kMaxPaperSeeds) + "], got " + std::to_string(args.seeds));
+  }
   SolverRegistry solvers("solver");
   register_solvers(solvers);
   // Validate both solver specs before any work.

@@ -1,6 +1,7 @@
 // `tunebench simulate` (one closed-loop cycle), `tunebench trajectory` (stage-1 metrics of one
 // trajectory) and `tunebench table1` (the paper's Table I for one TCH).
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "core/output_file.hpp"
 #include "bench/paper_report.hpp"
 #include "bench/stage1_source.hpp"
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 #include "problems/servo/servo_config.hpp"
 #include "problems/servo/sim_report.hpp"
@@ -26,17 +28,24 @@
 namespace tb::cli {
 namespace {
 
+std::string fmt_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// A comma-separated list of finite numbers (std::from_chars: independent of the locale).
 std::vector<double> parse_list(const std::string& text, const std::string& what) {
   std::vector<double> v;
   std::size_t pos = 0;
   while (pos <= text.size()) {
     const auto comma = text.find(',', pos);
     const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size()) {
-      throw InputError(what + ": '" + item + "' is not a number (expected a comma-separated list)");
+    double x = 0.0;
+    if (parse_number(item, x) != NumberParse::ok) {
+      throw InputError(what + ": " + quote_input(item) + " is not a number (expected a comma-separated list)");
     }
+    if (!std::isfinite(x)) throw InputError(what + ": value " + std::to_string(v.size() + 1) + " = " + quote_input(item) + " is not finite");
     v.push_back(x);
     if (comma == std::string::npos) break;
     pos = comma + 1;
@@ -44,9 +53,27 @@ std::vector<double> parse_list(const std::string& text, const std::string& what)
   return v;
 }
 
+// --h: one duration > 0 [s] per TCH interval.
+std::vector<double> parse_durations(const std::string& text) {
+  const std::vector<double> h = parse_list(text, "--h");
+  const std::size_t n = traj::tch_key_points().size() - 1;
+  if (h.size() != n) {
+    throw InputError("--h: " + std::to_string(h.size()) + " durations given, expected " + std::to_string(n) +
+                     " (H1,...,H" + std::to_string(n) + " [s], one per interval between the key points)");
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(h[k] > 0.0)) {
+      throw InputError("--h: h[" + std::to_string(k) + "] (H" + std::to_string(k + 1) + ") = " + fmt_g(h[k]) +
+                       " s must be > 0");
+    }
+  }
+  check_tch_durations(h, "--h");
+  return h;
+}
+
 std::pair<std::string, std::string> split_setting(const std::string& s) {
   const auto eq = s.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--set '" + s + "': expected NAME=VALUE");
+  if (eq == std::string::npos || eq == 0) throw InputError("--set " + quote_input(s) + ": expected NAME=VALUE");
   return {s.substr(0, eq), s.substr(eq + 1)};
 }
 
@@ -59,12 +86,12 @@ std::unique_ptr<traj::Trajectory> reference_from(const std::string& spec) {
   if (spec == "tch") return std::make_unique<traj::BSplineTrajectory>(traj::make_tch(stage1_durations("firefly", 1)));
   if (ends_with(spec, ".json")) return std::make_unique<traj::BSplineTrajectory>(traj::make_tch(load_stage1_durations(spec)));
   if (ends_with(spec, ".csv")) return std::make_unique<traj::CsvTrajectory>(spec);
-  throw InputError("--trajectory '" + spec + "': allowed: poly7, tch, a stage-1 result .json, a trajectory .csv (t,q,v,a,j)");
+  throw InputError("--trajectory " + quote_input(spec) + ": allowed: poly7, tch, a stage-1 result .json, a trajectory .csv (t,q,v,a,j)");
 }
 
 std::vector<double> durations_from(const std::string& h, const std::string& file) {
   if (!h.empty() && !file.empty()) throw InputError("give either --h or --from, not both");
-  if (!h.empty()) return parse_list(h, "--h");
+  if (!h.empty()) return parse_durations(h);
   if (!file.empty()) return load_stage1_durations(file);
   return stage1_durations("firefly", 1);
 }
@@ -74,12 +101,24 @@ std::vector<double> durations_from(const std::string& h, const std::string& file
 int run_simulate(const SimulateArgs& args) {
   const std::vector<double> g = parse_list(args.gains, "--gains");
   if (g.size() != 3) throw InputError("--gains: expected KP,KD,LAMBDA (3 values), got " + std::to_string(g.size()));
+  static constexpr const char* kGainNames[] = {"Kp [1/s]", "Kd [N s/m]", "lambda [1/s]"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (g[i] < 0.0) {
+      throw InputError(std::string("--gains: ") + kGainNames[i] + " = " + fmt_g(g[i]) + " must be >= 0");
+    }
+  }
   servo::ServoConfig cfg;
   servo::SimOptions sim;
   OptionBinder binder("simulate");
   cfg.bind(binder);
   sim.bind(binder, "sim.");
-  if (!args.config_file.empty()) servo::apply_toml(args.config_file, binder);
+  if (!args.config_file.empty()) {
+    // toml++ reads a folder as an empty document; a folder is a mistake, not an empty configuration.
+    if (std::filesystem::is_directory(args.config_file)) {
+      throw InputError("--config " + quote_input(args.config_file) + ": is a folder, expected a TOML file");
+    }
+    servo::apply_toml(args.config_file, binder);
+  }
   std::vector<std::pair<std::string, std::string>> kv;
   for (const auto& s : args.settings) kv.push_back(split_setting(s));
   binder.apply(kv);
@@ -131,15 +170,33 @@ int run_trajectory(const TrajectoryArgs& args) {
   if (args.poly7) {
     if (!args.h.empty() || !args.from_file.empty()) throw InputError("give one of --poly7, --h, --from");
     t = std::make_unique<traj::Poly7Trajectory>();
-    m = traj::trajectory_metrics(*t, settings);
+    try {
+      m = traj::trajectory_metrics(*t, settings);
+    } catch (const std::invalid_argument& e) {  // the trajectory code's checks of the (user's) settings
+      throw InputError(std::string("trajectory: ") + e.what());
+    }
   } else {
     if (args.h.empty() && args.from_file.empty()) throw InputError("trajectory: give --h H1,...,H17, --from FILE or --poly7");
-    const auto h = durations_from(args.h, args.from_file);
+    if (!args.h.empty() && !args.from_file.empty()) throw InputError("give either --h or --from, not both");
+    std::vector<double> h;
+    if (!args.from_file.empty()) {
+      // Only metrics are reported here, so a timing that is not usable as a reference (infeasible, a
+      // sum off the cycle) is shown with a warning instead of being refused.
+      Stage1File f = read_stage1_result(args.from_file);
+      for (const auto& why : f.unusable_because) {
+        std::fprintf(stderr, "trajectory: warning: '%s': %s\n", args.from_file.c_str(), why.c_str());
+      }
+      h = std::move(f.durations_s);
+    } else {
+      h = parse_durations(args.h);
+    }
     try {
       m = traj::tch_metrics(h, settings);
       t = std::make_unique<traj::BSplineTrajectory>(traj::make_tch(h, settings.key_points_m, settings.degree));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(std::string("--h: ") + e.what());
+    } catch (const std::invalid_argument& e) {  // e.g. --set degree=7 with these durations
+      throw InputError(std::string("trajectory: ") + e.what());
+    } catch (const std::runtime_error& e) {
+      throw InputError(std::string("trajectory: ") + e.what());
     }
   }
   if (!args.csv_path.empty()) traj::write_csv(*t, args.csv_path, settings.grid_step_s);
@@ -167,7 +224,7 @@ int run_table1(const Table1Args& args) {
 
   PaperSeedRun run;
   run.seed = 1;
-  run.tch_metrics = traj::tch_metrics(h);
+  run.tch_metrics = traj::tch_metrics(h);  // h is checked: parse_durations or load_stage1_durations
   run.stage1.feasible = run.tch_metrics.feasible;
   run.model = std::make_shared<stage2::Stage2Model>(
       opt, std::make_shared<traj::BSplineTrajectory>(traj::make_tch(h)), "servo.stage2:trajectory=tch");

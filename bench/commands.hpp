@@ -31,6 +31,9 @@ int run_solve(const SolveArgs& args);
 
 namespace tb::cli {
 
+/// Upper limit of `paper --seeds` (each seed keeps its simulated series, about 1 MB, and takes seconds).
+inline constexpr int kMaxPaperSeeds = 1000;
+
 struct PaperArgs {
   std::string out_dir = "out/paper";
   int seeds = 10;

@@ -11,6 +11,7 @@
 
 #include "bench/commands.hpp"
 #include "bench/interrupt.hpp"
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 
 int main(int argc, char** argv) {
@@ -27,16 +28,18 @@ int main(int argc, char** argv) {
   list->add_option("what", list_args.what, "solvers | problems")->required();
   list->add_flag("--details", list_args.details, "also print each option's type, allowed values and meaning");
 
+  // Numbers are taken as text and parsed by core/input_text (std::from_chars): CLI11 would wrap
+  // "--seed -1" to 2^64 - 1 and reads reals with the C library's locale-dependent functions.
   SolveArgs solve_args;
+  std::string seed_text = "1", budget_text = "0", max_seconds_text = "0", target_text;
   auto* solve = app.add_subcommand("solve", "Run one solver on one problem");
   solve->add_option("--problem", solve_args.problem, "problem spec, name:key=value,...")->required();
   solve->add_option("--solver", solve_args.solver, "solver spec, name:key=value,...")->required();
-  solve->add_option("--seed", solve_args.seed, "campaign seed (the run's stream is derived from it)")->capture_default_str();
-  solve->add_option("--budget", solve_args.budget_evaluations, "maximum objective evaluations (0 = no limit)")
-      ->check(CLI::NonNegativeNumber);
-  solve->add_option("--max-seconds", solve_args.max_seconds, "wall-time limit [s] (0 = no limit)")
-      ->check(CLI::NonNegativeNumber);
-  solve->add_option("--target", solve_args.target, "stop once a feasible point reaches this objective value");
+  solve->add_option("--seed", seed_text, "campaign seed in [0, 2^64) (the run's stream is derived from it)")
+      ->capture_default_str();
+  solve->add_option("--budget", budget_text, "maximum objective evaluations (0 = no limit)")->capture_default_str();
+  solve->add_option("--max-seconds", max_seconds_text, "wall-time limit [s] (0 = no limit)")->capture_default_str();
+  solve->add_option("--target", target_text, "stop once a feasible point reaches this objective value");
   solve->add_flag("--json", solve_args.json, "print one JSON object instead of the summary");
   solve->add_option("--save", solve_args.save_path, "write the result as JSON to this file");
 
@@ -66,9 +69,10 @@ int main(int argc, char** argv) {
   table1->add_option("--out", t1_args.out_dir, "output directory")->capture_default_str();
 
   PaperArgs paper_args;
+  std::string seeds_text = std::to_string(paper_args.seeds);
   auto* paper = app.add_subcommand("paper", "Reproduce the paper: stage 1, stage 2 over seeds, Tables I-II, Figures 4-8");
   paper->add_option("--out", paper_args.out_dir, "output directory")->capture_default_str();
-  paper->add_option("--seeds", paper_args.seeds, "number of seeds (1..N)")->capture_default_str()->check(CLI::PositiveNumber);
+  paper->add_option("--seeds", seeds_text, "number of seeds N (runs seeds 1..N), 1 <= N <= 1000")->capture_default_str();
   paper->add_option("--solver", paper_args.solver, "stage-2 solver spec")->capture_default_str();
   paper->add_option("--stage1-solver", paper_args.stage1_solver, "stage-1 solver spec")->capture_default_str();
   paper->add_flag("!--no-plots", paper_args.plots, "do not draw the figures (CSV data are written anyway)");
@@ -76,27 +80,46 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    // CLI11's message may quote a whole argument: made printable and short like every other message.
+    std::cerr << "tunebench: error: " << tb::printable_message(e.what(), 1000) << "\nRun with --help for more information.\n";
+    return 2;
   }
 
   int status = 0;
   try {
     if (*list) status = run_list(list_args);
-    if (*solve) status = run_solve(solve_args);
+    if (*solve) {
+      solve_args.seed = tb::parse_uint64_or_throw(seed_text, "--seed");
+      solve_args.budget_evaluations = tb::parse_int64_or_throw(budget_text, "--budget");
+      if (solve_args.budget_evaluations < 0) {
+        throw tb::InputError("--budget = " + tb::quote_input(budget_text) + " must be >= 0 (0 = no limit)");
+      }
+      solve_args.max_seconds = tb::parse_finite_or_throw(max_seconds_text, "--max-seconds");
+      if (solve_args.max_seconds < 0) throw tb::InputError("--max-seconds = " + tb::quote_input(max_seconds_text) + " must be >= 0 (0 = no limit)");
+      if (!target_text.empty()) solve_args.target = tb::parse_finite_or_throw(target_text, "--target");
+      status = run_solve(solve_args);
+    }
     if (*simulate) status = run_simulate(sim_args);
     if (*trajectory) status = run_trajectory(traj_args);
     if (*table1) status = run_table1(t1_args);
     if (*paper) {
+      const std::int64_t seeds = tb::parse_int64_or_throw(seeds_text, "--seeds");
+      if (seeds < 1 || seeds > kMaxPaperSeeds) {
+        throw tb::InputError("paper: --seeds = " + tb::quote_input(seeds_text) + " is out of range; allowed: [1, " +
+                             std::to_string(kMaxPaperSeeds) + "]");
+      }
+      paper_args.seeds = static_cast<int>(seeds);
       paper_args.command_line = "tunebench";
       for (int i = 1; i < argc; ++i) paper_args.command_line += std::string(" ") + argv[i];
       status = run_paper(paper_args);
     }
   } catch (const tb::InputError& e) {
     status = 2;
-    std::cerr << "tunebench: error: " << e.what() << '\n';
+    std::cerr << "tunebench: error: " << tb::printable_message(e.what()) << '\n';
   } catch (const std::exception& e) {
     status = 1;
-    std::cerr << "tunebench: internal error: " << e.what() << '\n';
+    std::cerr << "tunebench: internal error: " << tb::printable_message(e.what()) << '\n';
   }
   // What was printed must have arrived: a write error on standard output (a full disk, a closed
   // descriptor) is an error too, never a silent exit 0.

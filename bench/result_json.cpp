@@ -1,9 +1,11 @@
 #include "bench/result_json.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "core/output_file.hpp"
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 
 namespace tb {
@@ -50,14 +52,36 @@ void save_json(const nlohmann::json& j, const std::string& path) {
   write_text_file(path, j.dump(2) + "\n");
 }
 
-nlohmann::json load_json(const std::string& path) {
-  std::ifstream in(path);
+std::string read_text_file(const std::string& path) {
+  constexpr std::uintmax_t kMaxBytes = 256u << 20;
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) throw InputError("cannot read '" + path + "': no such file");
+  if (std::filesystem::is_directory(st)) throw InputError("cannot read '" + path + "': it is a folder, not a file");
+  if (std::filesystem::is_regular_file(st) && std::filesystem::file_size(path, ec) > kMaxBytes) {
+    throw InputError("cannot read '" + path + "': larger than 256 MB");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("cannot open '" + path + "' for reading");
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) throw InputError("cannot read '" + path + "': larger than 256 MB");
+  }
+  if (in.bad()) throw InputError("error while reading '" + path + "'");
+  return text;
+}
+
+nlohmann::json parse_json(std::string_view text, const std::string& source) {
   try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError("'" + path + "' is not valid JSON: " + e.what());
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    // The library's message quotes the last token read; keep it short.
+    throw InputError("'" + source + "' is not valid JSON: " + printable_message(e.what(), 200));
   }
 }
+
+nlohmann::json load_json(const std::string& path) { return parse_json(read_text_file(path), path); }
 
 }  // namespace tb

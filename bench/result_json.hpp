@@ -5,6 +5,7 @@
 // failed_evaluations, iterations, wall_seconds, trace [[evaluation, best_f, best_violation, elapsed_s]].
 
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -16,7 +17,12 @@ namespace tb {
 nlohmann::json result_to_json(const Result& r, std::uint64_t campaign_seed);
 /// Writes the JSON to a file; InputError naming the file if it cannot be written.
 void save_json(const nlohmann::json& j, const std::string& path);
-/// Reads a JSON file; InputError naming the file on a read or parse error.
+/// Reads a whole text file; InputError naming the file when it is a folder, missing or unreadable, or
+/// larger than 256 MB (no result file of tunebench comes near that).
+std::string read_text_file(const std::string& path);
+/// Parses JSON text; InputError naming `source` (and the position) on a parse error.
+nlohmann::json parse_json(std::string_view text, const std::string& source);
+/// read_text_file + parse_json.
 nlohmann::json load_json(const std::string& path);
 
 }  // namespace tb

@@ -1,6 +1,11 @@
 #include "bench/stage1_source.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "bench/result_json.hpp"
+#include "core/input_text.hpp"
+#include "problems/trajectory/bspline.hpp"
 #include "problems/trajectory/stage1.hpp"
 #include "bench/registration.hpp"
 
@@ -13,24 +18,96 @@ Result solve_stage1(const std::string& solver_spec, std::uint64_t campaign_seed)
   return solve_seeded(*solver, AnyModel(traj::Stage1Model{}), {}, campaign_seed);
 }
 
+namespace {
+
+std::string where(const std::string& source) { return "'" + source + "'"; }
+
+}  // namespace
+
+void check_tch_durations(const std::vector<double>& h, const std::string& source) {
+  try {
+    (void)traj::make_tch(h);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source + ": the durations do not give a TCH spline: " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw InputError(source + ": the durations do not give a TCH spline: " + e.what());
+  }
+}
+
+Stage1File parse_stage1_result(std::string_view json_text, const std::string& source) {
+  const nlohmann::json j = parse_json(json_text, source);
+  const std::string at = where(source);
+  if (!j.is_object()) {
+    throw InputError(at + ": expected a JSON object (a stage-1 result written by tunebench solve --save), got " +
+                     std::string(j.type_name()));
+  }
+  const auto problem_it = j.find("problem");
+  if (problem_it == j.end() || !problem_it->is_string()) {
+    throw InputError(at + ": key 'problem' must be a string naming the problem (servo.stage1...)" +
+                     (problem_it == j.end() ? std::string(", and it is missing") : ", got a " + std::string(problem_it->type_name())));
+  }
+  const std::string problem = problem_it->get<std::string>();
+  if (problem != "servo.stage1" && problem.rfind("servo.stage1:", 0) != 0) {
+    throw InputError(at + ": not a stage-1 result: key 'problem' is " + quote_input(problem) + ", expected servo.stage1...");
+  }
+  traj::Stage1Settings settings;
+  try {
+    const Spec spec = parse_spec(problem);
+    OptionBinder binder("problem 'servo.stage1'");
+    settings.bind(binder);
+    binder.apply(spec.options);
+    settings.validate();
+  } catch (const InputError& e) {
+    throw InputError(at + ": key 'problem': " + e.what());
+  }
+
+  const auto x = j.find("x");
+  if (x == j.end() || !x->is_array()) throw InputError(at + ": key 'x' (the durations [s]) must be an array of numbers");
+  const std::size_t n = traj::tch_key_points().size() - 1;
+  if (x->size() != n) {
+    throw InputError(at + ": key 'x' has " + std::to_string(x->size()) + " durations, expected " + std::to_string(n));
+  }
+  Stage1File out;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& v = (*x)[k];
+    if (!v.is_number()) throw InputError(at + ": key 'x': entry " + std::to_string(k) + " is a " + v.type_name() + ", not a number");
+    const double h = v.get<double>();
+    if (!(h > 0.0) || !std::isfinite(h)) {
+      throw InputError(at + ": key 'x': duration h[" + std::to_string(k) + "] = " + v.dump() + " s must be finite and > 0");
+    }
+    out.durations_s.push_back(h);
+  }
+  check_tch_durations(out.durations_s, at);
+
+  const auto status = j.find("status");
+  if (status == j.end() || !status->is_string()) throw InputError(at + ": key 'status' must be a string (success, infeasible, failure)");
+  out.status = status->get<std::string>();
+  if (out.status != "success") {
+    out.unusable_because.push_back("its status is " + quote_input(out.status) +
+                                   ", not 'success' (the timing violates the stage-1 limits)");
+  }
+  double sum = 0.0;
+  for (const double h : out.durations_s) sum += h;
+  if (!(std::abs(sum - settings.T_cycle_s) <= settings.feasibility_tol)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "its durations sum to %.10g s, not to the cycle time T_cycle_s = %.10g s (tolerance %.3g s)",
+                  sum, settings.T_cycle_s, settings.feasibility_tol);
+    out.unusable_because.push_back(buf);
+  }
+  return out;
+}
+
+Stage1File read_stage1_result(const std::string& path) { return parse_stage1_result(read_text_file(path), path); }
+
 std::vector<double> load_stage1_durations(const std::string& path) {
-  const nlohmann::json j = load_json(path);
-  const std::string problem = j.value("problem", "");
-  if (problem.rfind("servo.stage1", 0) != 0) {
-    throw InputError("'" + path + "': not a stage-1 result (key 'problem' is '" + problem +
-                     "', expected servo.stage1...)");
+  Stage1File f = read_stage1_result(path);
+  if (!f.unusable_because.empty()) {
+    std::string why;
+    for (const auto& w : f.unusable_because) why += (why.empty() ? "" : "; ") + w;
+    throw InputError(where(path) + " is not a usable TCH timing: " + why +
+                     ". `tunebench trajectory --from FILE` shows its metrics anyway");
   }
-  if (!j.contains("x") || !j["x"].is_array()) throw InputError("'" + path + "': missing array 'x' (the durations)");
-  std::vector<double> h;
-  for (const auto& v : j["x"]) {
-    if (!v.is_number()) throw InputError("'" + path + "': 'x' holds a non-number");
-    h.push_back(v.get<double>());
-  }
-  if (h.size() != traj::tch_key_points().size() - 1) {
-    throw InputError("'" + path + "': 'x' has " + std::to_string(h.size()) + " durations, expected " +
-                     std::to_string(traj::tch_key_points().size() - 1));
-  }
-  return h;
+  return std::move(f.durations_s);
 }
 
 std::vector<double> stage1_durations(const std::string& source, std::uint64_t seed) {

@@ -2,6 +2,7 @@
 add_library(tunebench_core
   budget.cpp
   constraint_handling.cpp
+  input_text.cpp
   options.cpp
   output_file.cpp
   population_stopping.cpp

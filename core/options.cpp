@@ -2,9 +2,12 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
+#include <locale>
+#include <set>
 #include <sstream>
+
+#include "core/input_text.hpp"
 
 namespace tb {
 namespace {
@@ -16,59 +19,79 @@ std::string trim(std::string_view s) {
   return std::string(s.substr(b, e - b + 1));
 }
 
+// The input echoed without quotes ("= 0 is out of range"), cut and escaped like quote_input.
+std::string bare(std::string_view text) {
+  const std::string q = quote_input(text);
+  return q.size() >= 2 && q.back() == '\'' ? q.substr(1, q.size() - 2) : q;
+}
+
 std::string format_real(double v) {
+  // Shortest "%g"-style text that round-trips, for readable canonical specs. The classic locale and
+  // from_chars keep it independent of the user's locale (the text is part of every run seed).
   std::ostringstream os;
+  os.imbue(std::locale::classic());
   os.precision(17);
   os << v;
-  // Shortest text that round-trips, for readable canonical specs.
   for (int p = 1; p <= 17; ++p) {
     std::ostringstream t;
+    t.imbue(std::locale::classic());
     t.precision(p);
     t << v;
-    if (std::strtod(t.str().c_str(), nullptr) == v) return t.str();
+    const std::string s = t.str();
+    double back = 0.0;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), back);
+    if (ec == std::errc() && ptr == s.data() + s.size() && back == v) return s;
   }
   return os.str();
+}
+
+// A bound as text: whole numbers in full ("10000", not "1e+04"), others as format_real.
+std::string bound_text(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+  return format_real(v);
 }
 
 std::string range_text(const Range& r) {
   // Built with append() rather than "literal" + string: GCC 12 warns falsely (-Wrestrict) on the latter.
   std::string out;
   if (r.min && r.max) {
-    out.append("[").append(format_real(*r.min)).append(", ").append(format_real(*r.max)).append("]");
+    out.append("[").append(bound_text(*r.min)).append(", ").append(bound_text(*r.max)).append("]");
   } else if (r.min) {
-    out.append(">= ").append(format_real(*r.min));
+    out.append(">= ").append(bound_text(*r.min));
   } else if (r.max) {
-    out.append("<= ").append(format_real(*r.max));
+    out.append("<= ").append(bound_text(*r.max));
   } else {
     out.append("any finite value");
   }
   return out;
 }
 
-double parse_real(const std::string& ctx, std::string_view key, std::string_view text) {
-  const std::string s = trim(text);
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size()) {
-    throw InputError(ctx + ": option '" + std::string(key) + "' expects a real number, got '" + std::string(text) + "'");
+std::string out_of_range(const std::string& ctx, std::string_view key, std::string_view text, const Range& r) {
+  return ctx + ": option '" + std::string(key) + "' = " + bare(text) + " is out of range; allowed: " + range_text(r);
+}
+
+double parse_real(const std::string& ctx, std::string_view key, std::string_view text, const Range& r) {
+  double v = 0.0;
+  switch (parse_number(text, v)) {
+    case NumberParse::ok: return v;
+    case NumberParse::out_of_range: throw InputError(out_of_range(ctx, key, text, r));
+    case NumberParse::not_a_number: break;
   }
-  return v;
+  throw InputError(ctx + ": option '" + std::string(key) + "' expects a real number, got " + quote_input(text));
 }
 
 void check_range(const std::string& ctx, std::string_view key, std::string_view text, double v, const Range& r) {
-  if (!std::isfinite(v) || (r.min && v < *r.min) || (r.max && v > *r.max)) {
-    throw InputError(ctx + ": option '" + std::string(key) + "' = " + std::string(text) + " is out of range; allowed: " +
-                     range_text(r));
-  }
+  if (!std::isfinite(v) || (r.min && v < *r.min) || (r.max && v > *r.max)) throw InputError(out_of_range(ctx, key, text, r));
 }
 
 template <class Int>
 Int parse_integer(const std::string& ctx, std::string_view key, std::string_view text, const Range& r) {
-  const std::string s = trim(text);
   Int v{};
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) {
-    throw InputError(ctx + ": option '" + std::string(key) + "' expects an integer, got '" + std::string(text) + "'");
+  switch (parse_number(text, v)) {
+    case NumberParse::ok: break;
+    case NumberParse::out_of_range: throw InputError(out_of_range(ctx, key, text, r));
+    case NumberParse::not_a_number:
+      throw InputError(ctx + ": option '" + std::string(key) + "' expects an integer, got " + quote_input(text));
   }
   check_range(ctx, key, text, static_cast<double>(v), r);
   return v;
@@ -92,7 +115,7 @@ void OptionBinder::add(std::string key, double& ref, std::string doc, Range rang
   const std::string type = "real " + range_text(range);
   entries_.push_back({key, type, std::move(doc), false,
                       [&ref, ctx, key, range](std::string_view text) {
-                        const double v = parse_real(ctx, key, text);
+                        const double v = parse_real(ctx, key, text, range);
                         check_range(ctx, key, text, v, range);
                         ref = v;
                       },
@@ -124,7 +147,7 @@ void OptionBinder::add(std::string key, bool& ref, std::string doc) {
                         } else if (s == "false" || s == "0" || s == "no" || s == "off") {
                           ref = false;
                         } else {
-                          throw InputError(ctx + ": option '" + key + "' expects true or false, got '" + std::string(text) + "'");
+                          throw InputError(ctx + ": option '" + key + "' expects true or false, got " + quote_input(text));
                         }
                       },
                       [&ref] { return std::string(ref ? "true" : "false"); }});
@@ -147,7 +170,7 @@ void OptionBinder::add_choice(std::string key, std::string& ref, std::vector<std
                             return;
                           }
                         }
-                        throw InputError(ctx + ": option '" + key + "' = '" + s + "' is not allowed; allowed: " +
+                        throw InputError(ctx + ": option '" + key + "' = " + quote_input(s) + " is not allowed; allowed: " +
                                          join(choices, ", "));
                       },
                       [&ref] { return ref; }});
@@ -168,7 +191,7 @@ void OptionBinder::add_preset(std::string key, std::vector<std::string> choices,
                             return;
                           }
                         }
-                        throw InputError(ctx + ": option '" + key + "' = '" + s + "' is not allowed; allowed: " +
+                        throw InputError(ctx + ": option '" + key + "' = " + quote_input(s) + " is not allowed; allowed: " +
                                          join(choices, ", "));
                       },
                       [current] { return *current; }});
@@ -192,12 +215,20 @@ std::string OptionBinder::valid_keys() const {
 void OptionBinder::set(std::string_view key, std::string_view value) {
   const Entry* e = find(trim(key));
   if (!e) {
-    throw InputError(context_ + ": unknown option '" + std::string(key) + "'; valid options: " + valid_keys());
+    throw InputError(context_ + ": unknown option " + quote_input(trim(key)) + "; valid options: " + valid_keys());
   }
   e->set(value);
 }
 
 void OptionBinder::apply(const std::vector<std::pair<std::string, std::string>>& key_values) {
+  // A key given twice is an error, not "the last one wins": in `firefly:population=10,...,population=30`
+  // one of the two is a mistake, and which one the user meant is not ours to guess.
+  std::set<std::string> seen;
+  for (const auto& [k, v] : key_values) {
+    if (!seen.insert(trim(k)).second) {
+      throw InputError(context_ + ": option " + quote_input(trim(k)) + " is given more than once");
+    }
+  }
   for (const auto& [k, v] : key_values) {
     const Entry* e = find(trim(k));
     if (e && e->is_preset) e->set(v);
@@ -229,7 +260,7 @@ Spec parse_spec(std::string_view text) {
   const auto colon = text.find(':');
   spec.name = trim(text.substr(0, colon));
   if (spec.name.empty()) {
-    throw InputError("spec '" + std::string(text) + "': missing name before ':' (expected name or name:key=value,...)");
+    throw InputError("spec " + quote_input(text) + ": missing name before ':' (expected name or name:key=value,...)");
   }
   if (colon == std::string_view::npos) return spec;
   std::string_view rest = text.substr(colon + 1);
@@ -240,7 +271,7 @@ Spec parse_spec(std::string_view text) {
     if (item.empty()) continue;
     const auto eq = item.find('=');
     if (eq == std::string::npos || trim(std::string_view(item).substr(0, eq)).empty()) {
-      throw InputError("spec '" + std::string(text) + "': '" + item + "' is not of the form key=value");
+      throw InputError("spec " + quote_input(text) + ": " + quote_input(item) + " is not of the form key=value");
     }
     spec.options.emplace_back(trim(std::string_view(item).substr(0, eq)), trim(std::string_view(item).substr(eq + 1)));
   }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 #include "core/problem.hpp"
 #include "core/solver.hpp"
@@ -41,7 +42,7 @@ class Registry {
     }
     std::string valid;
     for (const auto& e : entries_) valid += (valid.empty() ? "" : ", ") + e.name;
-    throw InputError("unknown " + kind_ + " '" + name + "'; valid " + kind_ + "s: " + valid);
+    throw InputError("unknown " + kind_ + " " + quote_input(name) + "; valid " + kind_ + "s: " + valid);
   }
   Made make(const std::string& spec_text) const {
     const Spec spec = parse_spec(spec_text);

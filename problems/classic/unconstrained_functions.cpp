@@ -16,9 +16,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 void check_dim(const char* problem, int dim, int min_dim) {
-  if (dim < min_dim) {
-    throw InputError(std::string("problem '") + problem + "': option 'dim' must be >= " + std::to_string(min_dim) +
-                     ", got " + std::to_string(dim));
+  if (dim < min_dim || dim > kMaxDim) {
+    throw InputError(std::string("problem '") + problem + "': option 'dim' must be in [" + std::to_string(min_dim) +
+                     ", " + std::to_string(kMaxDim) + "], got " + std::to_string(dim));
   }
 }
 

@@ -21,11 +21,15 @@
 
 namespace tb::classic {
 
+/// Largest `dim` of the test functions (the size of the CEC 2013 large-scale suite), so that a mistyped
+/// dim=1000000000 is an error naming the range instead of an 8 GB allocation.
+inline constexpr int kMaxDim = 1000;
+
 // ---------------------------------------------------------------------------------------------
 /// Options of sphere.
 struct SphereOptions {
   int dim = 10;  ///< number of variables d (>= 1)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1, .max = kMaxDim}); }
   /// Throws InputError naming the bad field.
   void validate() const;
 };
@@ -52,7 +56,7 @@ class Sphere {
 /// Options of rosenbrock.
 struct RosenbrockOptions {
   int dim = 10;  ///< number of variables d (>= 2)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 2}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 2, .max = kMaxDim}); }
   void validate() const;
 };
 
@@ -77,7 +81,7 @@ class Rosenbrock {
 /// Options of rastrigin.
 struct RastriginOptions {
   int dim = 10;  ///< number of variables d (>= 1)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1, .max = kMaxDim}); }
   void validate() const;
 };
 
@@ -104,7 +108,7 @@ class Rastrigin {
 /// Options of ackley.
 struct AckleyOptions {
   int dim = 10;  ///< number of variables d (>= 1)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1, .max = kMaxDim}); }
   void validate() const;
 };
 
@@ -136,7 +140,7 @@ class Ackley {
 /// Options of griewank.
 struct GriewankOptions {
   int dim = 10;  ///< number of variables d (>= 1)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1, .max = kMaxDim}); }
   void validate() const;
 };
 
@@ -161,7 +165,7 @@ class Griewank {
 /// Options of schwefel.
 struct SchwefelOptions {
   int dim = 10;  ///< number of variables d (>= 1)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1, .max = kMaxDim}); }
   void validate() const;
 };
 
@@ -196,7 +200,7 @@ class Schwefel {
 /// Options of michalewicz. The steepness m is fixed at the recommended m = 10.
 struct MichalewiczOptions {
   int dim = 10;  ///< number of variables d (>= 1)
-  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1}); }
+  void bind(OptionBinder& b) { b.add("dim", dim, "number of variables", {.min = 1, .max = kMaxDim}); }
   void validate() const;
 };
 

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 #include "core/output_file.hpp"
 #include "problems/trajectory/grid.hpp"
@@ -103,7 +104,7 @@ void CsvTrajectory::read(std::istream& in, const std::string& src) {
         if (col[k] == static_cast<std::size_t>(-1)) {
           throw tb::InputError(where + ": header: missing column '" + std::string(kNames[k]) + "' (or '" +
                                std::string(kUnits[k]) + "'); a trajectory file needs t, q, v, a and j, e.g. " +
-                               "'t_s,q_m,v_ms,a_ms2,j_ms3'; got '" + std::string(l) + "'");
+                               "'t_s,q_m,v_ms,a_ms2,j_ms3'; got " + tb::quote_input(l));
         }
       }
       have_header = true;
@@ -116,15 +117,15 @@ void CsvTrajectory::read(std::istream& in, const std::string& src) {
     for (std::size_t k = 0; k < 5; ++k) {
       const std::size_t c = col[k];
       std::string_view f = fields[c];
-      const std::string col_text = "column " + std::to_string(c + 1) + " ('" + header_names[c] + "')";
+      const std::string col_text = "column " + std::to_string(c + 1) + " (" + tb::quote_input(header_names[c], 40) + ")";
       if (!f.empty() && f.front() == '+') f.remove_prefix(1);
       double value = 0.0;
       const auto res = std::from_chars(f.data(), f.data() + f.size(), value);
       if (f.empty() || res.ec != std::errc() || res.ptr != f.data() + f.size()) {
-        throw tb::InputError(where + ": " + col_text + ": '" + std::string(fields[c]) + "' is not a number");
+        throw tb::InputError(where + ": " + col_text + ": " + tb::quote_input(fields[c]) + " is not a number");
       }
       if (!std::isfinite(value)) {
-        throw tb::InputError(where + ": " + col_text + ": '" + std::string(fields[c]) + "' is not finite");
+        throw tb::InputError(where + ": " + col_text + ": " + tb::quote_input(fields[c]) + " is not finite");
       }
       if (k == 0) {
         if (t_.empty() && value != 0.0) {

@@ -276,6 +276,15 @@ void Stage1Settings::validate() const {
   positive("h_max_s", h_max_s, "s");
   positive("grid_step_s", grid_step_s, "s");
   positive("paper_step_s", paper_step_s, "s");
+  // Grids of at most kMaxGridPoints points over the cycle (6000 with the defaults): a mistyped step
+  // is an error naming the smallest allowed value, not minutes of scanning or a huge CSV.
+  for (const auto& [key, step] : {std::pair<const char*, double>{"grid_step_s", grid_step_s}, {"paper_step_s", paper_step_s}}) {
+    if (T_cycle_s / step > kMaxGridPoints) {
+      throw tb::InputError(ctx + "option '" + key + "' = " + num(step) + " s gives more than " + std::to_string(static_cast<long long>(kMaxGridPoints)) +
+                           " grid points over T_cycle_s = " + num(T_cycle_s) + " s; allowed: >= " +
+                           num(T_cycle_s / kMaxGridPoints) + " s");
+    }
+  }
   if (!(feasibility_tol >= 0.0) || !std::isfinite(feasibility_tol)) {
     throw tb::InputError(ctx + "option 'feasibility_tol' = " + num(feasibility_tol) + " must be finite and >= 0");
   }

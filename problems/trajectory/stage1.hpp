@@ -31,6 +31,9 @@ class OptionBinder;
 
 namespace tb::traj {
 
+/// Largest number of points of a stage-1 grid over the cycle (Stage1Settings::validate).
+inline constexpr double kMaxGridPoints = 1e7;
+
 /// Limits, grids and objective of stage 1. Defaults are the paper's (section V.A) and SPEC section 4.
 struct Stage1Settings {
   double T_cycle_s = 6.0;        ///< cycle time, sum(h) = T_cycle [s]

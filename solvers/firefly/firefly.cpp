@@ -27,7 +27,7 @@ void FireflyOptions::bind(OptionBinder& b) {
                "paper: n=15, alpha0=1, beta0=0.5, gamma=0.2, alpha_decay=0.99, max_generations=10 (applied first)");
   b.add_choice("variant", variant, {"sequential", "synchronous"},
                "sequential: paper Fig. 3, move and re-evaluate at once; synchronous: Yang's frozen-population variant");
-  b.add("population", population, "number of fireflies", {.min = 2});
+  b.add("population", population, "number of fireflies", {.min = 2, .max = kMaxFireflyPopulation});
   b.add("alpha0", alpha0, "initial randomisation (normalised space)", {.min = 0.0});
   b.add("alpha_decay", alpha_decay, "alpha multiplier per generation", {.min = 0.0, .max = 1.0});
   b.add("beta0", beta0, "attractiveness at distance 0", {.min = 0.0, .max = 1.0});
@@ -39,7 +39,10 @@ void FireflyOptions::bind(OptionBinder& b) {
 }
 
 void FireflyOptions::validate() const {
-  if (population < 2) throw InputError("solver 'firefly': population must be >= 2, got " + std::to_string(population));
+  if (population < 2 || population > kMaxFireflyPopulation) {
+    throw InputError("solver 'firefly': population must be in [2, " + std::to_string(kMaxFireflyPopulation) + "], got " +
+                     std::to_string(population));
+  }
   if (beta_min > beta0) throw InputError("solver 'firefly': beta_min must be <= beta0");
   stopping.validate();
   constraints.validate();

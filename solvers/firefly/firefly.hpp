@@ -30,6 +30,10 @@
 
 namespace tb {
 
+/// Largest Firefly population: a generation costs population^2 attractions, so 10^4 already means 10^8
+/// per generation; a mistyped population=100000000 is an error naming the range, not a huge allocation.
+inline constexpr int kMaxFireflyPopulation = 10000;
+
 /// Defaults (not the paper's, see apply_paper_preset): measured on sphere-5, rastrigin-2, pressure_vessel
 /// and spring over seeds 1..10 (docs/firefly.md); the final alpha, 0.2 * 0.95^200 = 7e-6, lets the
 /// population contract to about 1e-5 of the box.

@@ -19,7 +19,7 @@ tunebench_cli_test(error_unknown_problem 2 "unknown problem 'sphre'; valid probl
                    solve --problem sphre --solver firefly)
 tunebench_cli_test(error_unknown_key 2 "unknown option 'popsize'; valid options: preset, variant, population"
                    solve --problem sphere --solver firefly:popsize=3)
-tunebench_cli_test(error_bad_value 2 "option 'dim' = 0 is out of range; allowed: >= 1"
+tunebench_cli_test(error_bad_value 2 "option 'dim' = 0 is out of range; allowed: \\[1, 1000\\]"
                    solve --problem sphere:dim=0 --solver firefly)
 tunebench_cli_test(error_bad_type 2 "option 'alpha0' expects a real number, got 'big'"
                    solve --problem sphere --solver firefly:alpha0=big)
@@ -102,3 +102,64 @@ if(no_matplotlib EQUAL 0)
 else()
   message(STATUS "tunebench: /usr/bin/python3 with matplotlib not found; cli.interrupt_paper_plot and cli.paper_no_shell are not run")
 endif()
+
+# Exit codes and messages (issue 14): every input error exits 2 and names the input, the value and
+# what is allowed. Fixtures: data/README.md.
+set(data ${CMAKE_CURRENT_SOURCE_DIR}/data)
+tunebench_cli_test(input_table1_h_count 2 "--h: 3 durations given, expected 17" table1 --h 1,2,3)
+tunebench_cli_test(input_trajectory_grid_too_fine 2
+                   "option 'grid_step_s' = 1e-10 s gives more than 10000000 grid points.*allowed: >= 6e-07 s"
+                   trajectory --poly7 --set grid_step_s=1e-10)
+tunebench_cli_test(input_trajectory_extreme_h 2 "--h: the durations do not give a TCH spline"
+                   trajectory --h 1e-300,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1)
+tunebench_cli_test(input_stage1_file_array 2 "stage1_array.json': expected a JSON object.*got array"
+                   solve --problem servo.stage2:stage1=${data}/stage1_array.json --solver firefly)
+tunebench_cli_test(input_stage1_file_folder 2 "cannot read '.*data': it is a folder, not a file"
+                   solve --problem servo.stage2:stage1=${data} --solver firefly)
+tunebench_cli_test(input_stage1_file_problem_number 2 "key 'problem' must be a string.*got a number"
+                   solve --problem servo.stage2:stage1=${data}/stage1_problem_number.json --solver firefly)
+tunebench_cli_test(input_stage1_file_negative_duration 2 "key 'x': duration h\\[3\\] = -[0-9.e-]+ s must be finite and > 0"
+                   solve --problem servo.stage2:stage1=${data}/stage1_negative_duration.json --solver firefly)
+tunebench_cli_test(input_stage1_file_missing 2 "cannot read 'no_such.json': no such file"
+                   simulate --trajectory no_such.json)
+tunebench_cli_test(input_stage1_file_infeasible 2 "not a usable TCH timing: its status is 'infeasible'"
+                   simulate --trajectory ${data}/stage1_infeasible.json)
+tunebench_cli_test(input_stage1_file_sum_off 2 "not a usable TCH timing: its durations sum to 6.5 s, not to the cycle time T_cycle_s = 6 s"
+                   table1 --from ${data}/stage1_sum_off.json --out table1_sum_off)
+tunebench_cli_test(input_stage1_file_warning_only 0 "feasible +no.*warning: .*its status is 'infeasible'"
+                   trajectory --from ${data}/stage1_infeasible.json)
+tunebench_cli_test(input_stage1_file_usable 0 "feasible +yes" trajectory --from ${data}/stage1_success.json)
+tunebench_cli_test(input_gains_nan 2 "--gains: value 1 = 'nan' is not finite" simulate --gains nan,5000,150)
+tunebench_cli_test(input_gains_inf 2 "--gains: value 3 = 'inf' is not finite" simulate --gains 200,5000,inf)
+tunebench_cli_test(input_gains_negative 2 "--gains: Kd \\[N s/m\\] = -5000 must be >= 0" simulate --gains 200,-5000,150)
+tunebench_cli_test(input_dim_too_large 2 "problem 'sphere': option 'dim' = 1000000000 is out of range; allowed: \\[1, 1000\\]"
+                   solve --problem sphere:dim=1000000000 --solver firefly)
+tunebench_cli_test(input_population_too_large 2
+                   "solver 'firefly': option 'population' = 100000000 is out of range; allowed: \\[2, 10000\\]"
+                   solve --problem sphere --solver firefly:population=100000000)
+tunebench_cli_test(input_integer_overflow 2 "option 'dim' = 99999999999999999999 is out of range"
+                   solve --problem sphere:dim=99999999999999999999 --solver firefly)
+tunebench_cli_test(input_seed_negative 2 "--seed expects an integer in \\[0, 18446744073709551615\\], got '-1'"
+                   solve --problem sphere:dim=2 --solver firefly:max_generations=1 --seed -1)
+tunebench_cli_test(input_seed_too_large 2 "--seed = '18446744073709551616' is out of range"
+                   solve --problem sphere:dim=2 --solver firefly:max_generations=1 --seed 18446744073709551616)
+tunebench_cli_test(input_seed_fraction 2 "--seed expects an integer.*got '1.5'"
+                   solve --problem sphere:dim=2 --solver firefly:max_generations=1 --seed 1.5)
+tunebench_cli_test(input_seed_largest 0 "seed         18446744073709551615 "
+                   solve --problem sphere:dim=2 --solver firefly:max_generations=1 --seed 18446744073709551615)
+tunebench_cli_test(input_budget_negative 2 "--budget = '-5' must be >= 0"
+                   solve --problem sphere:dim=2 --solver firefly --budget -5)
+tunebench_cli_test(input_max_seconds_nan 2 "--max-seconds = 'nan' is not a finite number"
+                   solve --problem sphere:dim=2 --solver firefly --max-seconds nan)
+tunebench_cli_test(input_paper_seeds_too_many 2 "--seeds = '100000' is out of range; allowed: \\[1, 1000\\]"
+                   paper --seeds 100000 --out paper_too_many)
+tunebench_cli_test(input_duplicate_spec_key 2 "problem 'sphere': option 'dim' is given more than once"
+                   solve --problem sphere:dim=2,dim=3 --solver firefly)
+tunebench_cli_test(input_duplicate_set_key 2 "simulate: option 'plant.Fc' is given more than once"
+                   simulate --set plant.Fc=0 --set plant.Fc=1)
+tunebench_cli_test(input_config_folder 2 "--config '.*data': is a folder, expected a TOML file" simulate --config ${data})
+tunebench_cli_test(input_hex_number 2 "option 'alpha0' expects a real number, got '0x1p-2'"
+                   solve --problem sphere --solver firefly:alpha0=0x1p-2)
+add_test(NAME cli.input_long_and_escaped_excerpts
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:tunebench> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/long_input
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/long_input.cmake)

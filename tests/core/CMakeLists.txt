@@ -1,4 +1,5 @@
 add_executable(core_tests
+  input_text_test.cpp
   options_test.cpp
   output_file_test.cpp
   problem_handle_test.cpp

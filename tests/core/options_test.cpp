@@ -102,3 +102,22 @@ TEST(OptionBinder, DescribeListsDefaults) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(OptionBinder, AKeyGivenTwiceIsAnError) {
+  const std::string e = error_of({{"dim", "3"}, {"rate", "0.5"}, {" dim", "4"}});
+  EXPECT_NE(e.find("option 'dim' is given more than once"), std::string::npos) << e;
+  EXPECT_EQ(error_of({{"dim", "3"}, {"rate", "0.5"}}), "");
+}
+
+TEST(OptionBinder, OutOfRangeIntegersAndLongValuesGiveShortMessages) {
+  const std::string e = error_of({{"dim", "99999999999999999999"}});
+  EXPECT_NE(e.find("option 'dim' = 99999999999999999999 is out of range; allowed: >= 1"), std::string::npos) << e;
+  const std::string big(100000, '7');
+  const std::string e2 = error_of({{"rate", big + "x"}});
+  EXPECT_LT(e2.size(), 200u) << e2;
+  EXPECT_NE(e2.find("(100001 bytes)"), std::string::npos) << e2;
+}
+
+}  // namespace
