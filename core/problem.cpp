@@ -65,12 +65,18 @@ bool better(const EvalRecord& a, const EvalRecord& b) {
 }
 
 Problem::Problem(AnyModel model, Budget budget, Observer observer)
-    : model_(std::move(model)), budget_(budget), observer_(std::move(observer)), start_(std::chrono::steady_clock::now()) {
+    : model_(std::move(model)), budget_(budget), observer_(std::move(observer)) {
   if (!model_) throw std::invalid_argument("tb::Problem: empty model");
   budget_.validate();
 }
 
+void Problem::start() {
+  start_ = std::chrono::steady_clock::now();
+  started_ = true;
+}
+
 double Problem::elapsed_seconds() const {
+  if (!started_) return 0.0;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
@@ -111,6 +117,7 @@ void Problem::check_point(std::span<const double> x, const char* what) const {
 }
 
 const EvalRecord& Problem::evaluate(std::span<const double> x) {
+  if (!started_) start();
   check_point(x, "evaluate");
   check_budget_before();
   const ProblemInfo& in = info();
@@ -173,6 +180,7 @@ const EvalRecord& Problem::evaluate(std::span<const double> x) {
 }
 
 void Problem::gradient(std::span<const double> x, std::span<double> g) {
+  if (!started_) start();
   check_point(x, "gradient");
   if (g.size() != dim()) {
     throw std::invalid_argument("gradient on problem '" + info().name + "': output has " + std::to_string(g.size()) +
@@ -185,6 +193,7 @@ void Problem::gradient(std::span<const double> x, std::span<double> g) {
 }
 
 void Problem::residuals(std::span<const double> x, std::span<double> r) {
+  if (!started_) start();
   check_point(x, "residuals");
   if (r.size() != info().n_residuals) {
     throw std::invalid_argument("residuals on problem '" + info().name + "': output has " + std::to_string(r.size()) +

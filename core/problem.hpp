@@ -123,9 +123,21 @@ bool better(const EvalRecord& a, const EvalRecord& b);
 /// Called whenever the best point improves; return false to stop the run.
 using Observer = std::function<bool(const TracePoint&)>;
 
+/// Not copyable and not movable: a copy would fork the counters and the best point (two handles
+/// spending one budget), and a moved-from handle would still count. Pass it by reference.
 class Problem {
  public:
   explicit Problem(AnyModel model, Budget budget = {}, Observer observer = {});
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
+  Problem(Problem&&) = delete;
+  Problem& operator=(Problem&&) = delete;
+
+  /// Starts the run's clock (Budget::max_seconds, TracePoint::elapsed_s). tb::solve() calls it right
+  /// before Solver::run, so building the handle and the model never counts against the time budget;
+  /// without a call the clock starts at the first evaluation. A second call restarts it (it does not
+  /// reset the counters: a new run gets a new handle).
+  void start();
 
   const ProblemInfo& info() const { return model_.info(); }
   std::size_t dim() const { return model_.info().dim(); }
@@ -153,6 +165,7 @@ class Problem {
   std::int64_t failed_evaluations() const { return failed_evaluations_; }
   /// Evaluations whose simulation diverged (Evaluation::diverged; not counted as failed).
   std::int64_t diverged_evaluations() const { return diverged_evaluations_; }
+  /// Wall time since start() (or the first evaluation) [s]; 0 before.
   double elapsed_seconds() const;
   /// Best evaluated point so far (feasibility first); has_best() is false until one non-failed
   /// evaluation happened.
@@ -170,6 +183,7 @@ class Problem {
   Budget budget_;
   Observer observer_;
   std::chrono::steady_clock::time_point start_;
+  bool started_ = false;
   std::int64_t evaluations_ = 0;
   std::int64_t constraint_evaluations_ = 0;
   std::int64_t gradient_evaluations_ = 0;

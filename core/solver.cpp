@@ -39,6 +39,7 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
   r.seed = context.seed;
   r.metric_names = info.metric_names;
   const auto t0 = std::chrono::steady_clock::now();
+  problem.start();  // the time budget runs from here, not from when the handle was built
   try {
     const SolverReport rep = solver.run(problem, context);
     r.stop_reason = rep.reason;

@@ -3,6 +3,7 @@ add_executable(core_tests
   options_test.cpp
   output_file_test.cpp
   problem_handle_test.cpp
+  run_clock_test.cpp
   seeding_test.cpp
   stopping_test.cpp
 )
