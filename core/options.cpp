@@ -3,9 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <locale>
 #include <set>
-#include <sstream>
 
 #include "core/input_text.hpp"
 
@@ -26,23 +24,18 @@ std::string bare(std::string_view text) {
 }
 
 std::string format_real(double v) {
-  // Shortest "%g"-style text that round-trips, for readable canonical specs. The classic locale and
-  // from_chars keep it independent of the user's locale (the text is part of every run seed).
-  std::ostringstream os;
-  os.imbue(std::locale::classic());
-  os.precision(17);
-  os << v;
+  // Shortest "%g" text (precision 1..17) that reads back as v, for readable canonical specs. to_chars
+  // with chars_format::general and a precision is printf's %.*g in the C locale, and from_chars reads
+  // it back, so the text never depends on the user's locale (it is part of every run seed).
+  char buf[64];
   for (int p = 1; p <= 17; ++p) {
-    std::ostringstream t;
-    t.imbue(std::locale::classic());
-    t.precision(p);
-    t << v;
-    const std::string s = t.str();
+    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, p);
     double back = 0.0;
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), back);
-    if (ec == std::errc() && ptr == s.data() + s.size() && back == v) return s;
+    const auto [ptr, ec] = std::from_chars(buf, res.ptr, back);
+    if (ec == std::errc() && ptr == res.ptr && back == v) return std::string(buf, res.ptr);
   }
-  return os.str();
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  return std::string(buf, res.ptr);
 }
 
 // A bound as text: whole numbers in full ("10000", not "1e+04"), others as format_real.

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages tunebench needs (only those missing), then configures and builds it
 # (Release, Ninja) in ./build. Idempotent: with everything present it takes a few seconds.
+#   bash scripts/setup.sh [--packages-only]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -11,20 +12,8 @@ packages=(
   python3-matplotlib python3-scipy python3-numpy pkg-config cmake ninja-build g++
 )
 
-missing=()
-for p in "${packages[@]}"; do
-  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
-    missing+=("$p")
-  fi
-done
-
-if ((${#missing[@]})); then
-  echo "setup: installing missing Debian packages: ${missing[*]}"
-  sudo=""
-  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-  $sudo apt-get update
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${missing[@]}"
-fi
+bash scripts/install-packages.sh "${packages[@]}"
+if [ "${1:-}" = "--packages-only" ]; then exit 0; fi
 
 build_type="${TUNEBENCH_BUILD_TYPE:-Release}"
 if [ ! -f build/build.ninja ]; then
