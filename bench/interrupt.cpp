@@ -41,8 +41,9 @@ void install_interrupt_handling() {
     while (sigwait(&set, &sig) != 0) {
     }
     final_mutex().lock();  // main has not finished: this interrupt ends the run
-    stop_children();       // first, so that no child writes into a folder being removed
-    abandon_pending_outputs();
+    freeze_outputs();      // no file or folder is created or committed from here on
+    stop_children();       // before the removal, so that no child writes into a folder being removed
+    remove_pending_outputs();
     std::fprintf(stderr, "tunebench: interrupted by %s: unfinished output removed (finished files are kept)\n",
                  sigabbrev_np(sig) ? (std::string("SIG") + sigabbrev_np(sig)).c_str() : "a signal");
     ::_exit(128 + sig);

@@ -63,7 +63,8 @@ std::string out_of_range(const std::string& ctx, std::string_view key, std::stri
   return ctx + ": option '" + std::string(key) + "' = " + bare(text) + " is out of range; allowed: " + range_text(r);
 }
 
-double parse_real(const std::string& ctx, std::string_view key, std::string_view text, const Range& r) {
+// r only names the allowed range when the text is out of the range of a double.
+double parse_real(const std::string& ctx, std::string_view key, std::string_view text, const Range& r = {}) {
   double v = 0.0;
   switch (parse_number(text, v)) {
     case NumberParse::ok: return v;

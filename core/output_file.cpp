@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // ---------------------------------------------------------------------------------------------
-// The process's temporary files and staging folders, for abandon_pending_outputs(). Allocated once
+// The process's temporary files and staging folders, for remove_pending_outputs(). Allocated once
 // and never destroyed, so an interrupt that arrives while static objects are being destroyed at exit
 // still finds a valid mutex.
 struct Pending {
@@ -297,7 +297,8 @@ StagedDirectory::StagedDirectory(fs::path final_dir) {
       staging_ = t;
       pending().dirs.push_back(t);
     } else if (errno != EEXIST) {
-      throw InputError(open_error(t, errno));
+      throw InputError("cannot write folder " + quoted(final_) + ": cannot create its staging folder in " +
+                       quoted(parent) + ": " + std::strerror(errno));
     }
   }
 }
@@ -352,9 +353,12 @@ void StagedDirectory::commit() {
   }
 }
 
-void abandon_pending_outputs() noexcept {
-  Pending& p = pending();
-  p.mutex.lock();  // never unlocked: the process ends right after this
+void freeze_outputs() noexcept {
+  pending().mutex.lock();  // never unlocked: the process ends soon after this
+}
+
+void remove_pending_outputs() noexcept {
+  Pending& p = pending();  // the caller holds p.mutex (freeze_outputs)
   for (const auto& f : p.files) ::unlink(f.c_str());
   for (const auto& d : p.dirs) {
     std::error_code ec;

@@ -19,7 +19,8 @@
 // earlier complete run or the new complete run, never a mix.
 //
 // Every temporary file and staging folder of the process is registered, so that an interrupt
-// (bench/interrupt.hpp) can remove them all (abandon_pending_outputs) before the process exits.
+// (bench/interrupt.hpp) can remove them all (freeze_outputs, remove_pending_outputs) before the
+// process exits.
 // Errors are tb::InputError (exit status 2): the output the user asked for cannot be written.
 
 #include <filesystem>
@@ -87,9 +88,12 @@ class StagedDirectory {
   bool committed_ = false;
 };
 
-/// For the interrupt handler: blocks, for the rest of the process's life, every creation and commit
-/// of an output file or folder, and removes every temporary file and staging folder not yet committed.
-/// Never returns to normal operation: the caller must end the process (_exit) afterwards.
-void abandon_pending_outputs() noexcept;
+/// For the interrupt handler, which ends the process (_exit) afterwards:
+/// freeze_outputs() blocks, for the rest of the process's life, every creation and commit of an output
+/// file or folder (a thread that tries waits for good); remove_pending_outputs(), called after it,
+/// removes every temporary file and staging folder not yet committed. Between the two the handler
+/// stops child processes, so that none writes into a folder being removed and no commit slips in.
+void freeze_outputs() noexcept;
+void remove_pending_outputs() noexcept;
 
 }  // namespace tb

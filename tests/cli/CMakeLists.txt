@@ -92,10 +92,12 @@ endforeach()
 # The plotting case needs the figure script's Python and matplotlib (scripts/setup.sh installs them).
 execute_process(COMMAND /usr/bin/python3 -c "import matplotlib" RESULT_VARIABLE no_matplotlib OUTPUT_QUIET ERROR_QUIET)
 if(no_matplotlib EQUAL 0)
-  add_test(NAME cli.interrupt_paper_plot
-           COMMAND ${CMAKE_COMMAND} -DDRIVER=$<TARGET_FILE:interrupt_driver> -DEXE=$<TARGET_FILE:tunebench>
-                   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/interrupt_paper_plot -DCASE=paper_plot
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+  foreach(case paper_plot paper_plot_ctrl_c)
+    add_test(NAME cli.interrupt_${case}
+             COMMAND ${CMAKE_COMMAND} -DDRIVER=$<TARGET_FILE:interrupt_driver> -DEXE=$<TARGET_FILE:tunebench>
+                     -DDIR=${CMAKE_CURRENT_BINARY_DIR}/interrupt_${case} -DCASE=${case}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+  endforeach()
   add_test(NAME cli.paper_no_shell
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:tunebench> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/paper_no_shell
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/paper_no_shell.cmake)

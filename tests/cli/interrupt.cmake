@@ -1,6 +1,6 @@
 # An interrupt during a tunebench command: exit 128 + signal, the child process stopped, no partial
 # file or staging folder left, the earlier output unchanged.
-#   cmake -DDRIVER=interrupt_driver -DEXE=tunebench -DDIR=dir -DCASE=paper_plot|paper_compute|csv -P interrupt.cmake
+#   cmake -DDRIVER=interrupt_driver -DEXE=tunebench -DDIR=dir -DCASE=paper_plot|paper_plot_ctrl_c|paper_compute|csv -P interrupt.cmake
 file(REMOVE_RECURSE ${DIR})
 file(MAKE_DIRECTORY ${DIR})
 set(tiny --seeds 1 --stage1-solver firefly:preset=paper,max_generations=1 --solver firefly:preset=paper,max_generations=1)
@@ -32,8 +32,12 @@ if(CASE MATCHES "^paper")
   file(WRITE ${DIR}/run/earlier.txt "from the earlier run\n")
   file(READ ${DIR}/run/table2.csv table2_before)
   if(CASE STREQUAL "paper_plot")
-    # Ctrl-C while the plotting script runs: it must be stopped too.
+    # SIGINT to tunebench alone while the plotting script runs: tunebench must stop the script.
     run_driver(INT child 130 -- ${EXE} paper --out run ${tiny})
+  elseif(CASE STREQUAL "paper_plot_ctrl_c")
+    # Ctrl-C in a terminal: SIGINT to tunebench and the script at once; the script dies by itself and
+    # tunebench must not go on to swap the unfinished run in.
+    run_driver(INT-group child 130 -- ${EXE} paper --out run ${tiny})
   else()
     # SIGTERM (a batch scheduler) during the computation, once the staging folder exists.
     run_driver(TERM path:.run.tmp- 143 -- ${EXE} paper --out run --seeds 3 --no-plots)

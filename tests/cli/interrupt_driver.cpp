@@ -2,7 +2,8 @@
 // its exit status and (for `--when child`) that its child process is gone afterwards.
 //
 //   interrupt_driver SIGNAL WHEN EXPECTED_EXIT -- PROGRAM ARGS...
-//     SIGNAL         INT | TERM | HUP
+//     SIGNAL         INT | TERM | HUP: sent to the command; INT-group: to its whole process group, as
+//                    Ctrl-C in a terminal does (the command then runs in a process group of its own)
 //     WHEN           child            the command has started a child process (the plotting script)
 //                    path:PREFIX      a file or folder whose path starts with PREFIX exists
 //     EXPECTED_EXIT  the exit status the command must end with
@@ -82,17 +83,26 @@ bool path_with_prefix_exists(const std::string& prefix) {
 
 int main(int argc, char** argv) {
   if (argc < 6 || std::string(argv[4]) != "--") {
-    std::fprintf(stderr, "usage: interrupt_driver INT|TERM|HUP child|path:PREFIX EXPECTED_EXIT -- PROGRAM ARGS...\n");
+    std::fprintf(stderr, "usage: interrupt_driver INT|TERM|HUP|INT-group child|path:PREFIX EXPECTED_EXIT -- PROGRAM ARGS...\n");
     return 2;
   }
   const std::string sig_name = argv[1];
-  const int sig = sig_name == "INT" ? SIGINT : sig_name == "TERM" ? SIGTERM : sig_name == "HUP" ? SIGHUP : 0;
+  const bool to_group = sig_name == "INT-group";
+  const int sig = sig_name == "INT" || to_group ? SIGINT : sig_name == "TERM" ? SIGTERM : sig_name == "HUP" ? SIGHUP : 0;
   if (!sig) return fail("unknown signal " + sig_name);
   const std::string when = argv[2];
   const int expected = std::atoi(argv[3]);
 
   pid_t pid = 0;
-  if (const int rc = posix_spawn(&pid, argv[5], nullptr, nullptr, argv + 5, environ); rc != 0) {
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  if (to_group) {
+    posix_spawnattr_setpgroup(&attr, 0);  // a new process group, led by the command
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  }
+  const int spawn_rc = posix_spawn(&pid, argv[5], nullptr, &attr, argv + 5, environ);
+  posix_spawnattr_destroy(&attr);
+  if (const int rc = spawn_rc; rc != 0) {
     return fail(std::string("cannot start ") + argv[5] + ": " + std::strerror(rc));
   }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -119,7 +129,7 @@ int main(int argc, char** argv) {
     }
     if (!ready) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  ::kill(pid, sig);
+  ::kill(to_group ? -pid : pid, sig);
   while (::waitpid(pid, &status, 0) < 0) {
   }
   if (!WIFEXITED(status)) return fail("the command was killed by signal " + std::to_string(WTERMSIG(status)));

@@ -189,7 +189,7 @@ TEST_F(OutputFileTest, UncommittedStagedDirectoryLeavesTheEarlierFolderAndNoTrac
 }
 
 // What the interrupt handler does: every temporary file and staging folder goes. In a child process,
-// since abandon_pending_outputs() blocks all further output for the life of the process.
+// since freeze_outputs() blocks all further output for the life of the process.
 TEST_F(OutputFileTest, AbandonRemovesEveryPendingTemporary) {
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -199,7 +199,8 @@ TEST_F(OutputFileTest, AbandonRemovesEveryPendingTemporary) {
     f.stream() << "half";
     tb::StagedDirectory s(dir_ / "paper");
     tb::write_text_file(s.path() / "x.csv", "x");
-    tb::abandon_pending_outputs();
+    tb::freeze_outputs();
+    tb::remove_pending_outputs();
     ::_exit(0);
   }
   int status = 0;
