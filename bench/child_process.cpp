@@ -1,5 +1,7 @@
 #include "bench/child_process.hpp"
 
+#include "bench/interrupt.hpp"
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -72,7 +74,11 @@ int run_child(const std::vector<std::string>& args) {
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    if (sig == SIGINT || sig == SIGTERM || sig == SIGHUP) child_was_interrupted(sig);
+    return 128 + sig;
+  }
   return 1;
 }
 

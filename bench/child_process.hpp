@@ -10,7 +10,8 @@ namespace tb::cli {
 
 /// Runs argv[0] (an absolute path: no PATH search) with the arguments argv[1..], with the default
 /// signal mask and dispositions, the same environment, standard streams and working folder, and waits
-/// for it. Returns its exit status, or 128 + the signal number if a signal ended it. Throws
+/// for it. Returns its exit status, or 128 + the signal number if a signal ended it (a child ended by
+/// SIGINT, SIGTERM or SIGHUP ends tunebench as interrupted: bench/interrupt.hpp). Throws
 /// std::runtime_error naming the program when it cannot be started.
 int run_child(const std::vector<std::string>& argv);
 

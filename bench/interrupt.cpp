@@ -4,6 +4,8 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -31,10 +33,19 @@ sigset_t handled_signals() {
   return set;
 }
 
+std::atomic<bool> installed{false};
+
 }  // namespace
+
+void child_was_interrupted(int sig) {
+  if (!installed.load()) return;
+  ::kill(::getpid(), sig);  // taken by the handler thread (blocked here)
+  for (;;) std::this_thread::sleep_for(std::chrono::hours(1));  // the handler ends the process
+}
 
 void install_interrupt_handling() {
   const sigset_t set = handled_signals();
+  installed.store(true);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::thread([set] {
     int sig = 0;
