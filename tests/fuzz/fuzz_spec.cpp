@@ -1,12 +1,14 @@
 // libFuzzer target: the spec parser (core/options parse_spec) and OptionBinder::apply on the real
 // options of Firefly, stage 1, stage 2 and the test functions, through the registries where building
-// is cheap. Only tb::InputError may escape; a spec that parses must round-trip: its canonical spec
-// parses back to the same canonical spec.
+// is cheap. Only tb::InputError may escape; a spec that is accepted must round-trip: its canonical spec
+// parses back to the same canonical spec, and every number the user gave reads back from the
+// canonical spec as the same double (the canonical spec identifies the configuration and seeds runs).
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 #include "core/registry.hpp"
 #include "problems/classic/registration.hpp"
@@ -34,6 +36,15 @@ void apply_and_round_trip(const char* name, const tb::Spec& spec) {
   o2.bind(b2);
   b2.apply(again.options);  // must not throw: the canonical spec is valid by construction
   if (tb::canonical_spec(name, o2) != canonical) __builtin_trap();
+  for (const auto& [key, value] : spec.options) {
+    double given = 0.0, kept = 0.0;
+    if (tb::parse_number(value, given) != tb::NumberParse::ok) continue;
+    for (const auto& [k, v] : again.options) {
+      if (k == key && tb::parse_number(v, kept) == tb::NumberParse::ok && kept != given) {
+        __builtin_trap();  // the canonical text lost precision
+      }
+    }
+  }
 }
 
 const tb::ProblemRegistry& classic_problems() {
