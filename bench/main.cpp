@@ -1,6 +1,7 @@
 // tunebench: command-line front end. Only this file includes CLI11 (slow to compile).
-// Exit status: 0 success, 1 internal error, 2 bad input (the message names what and what is allowed),
-// 3 the run produced no usable point.
+// Exit status: 0 success, 1 internal error, 2 bad input or an output that cannot be written (the message
+// names what and what is allowed), 3 the run produced no usable point, 128 + signal when interrupted
+// (130 SIGINT, 143 SIGTERM, 129 SIGHUP; bench/interrupt.hpp). See docs/robustness.md.
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
