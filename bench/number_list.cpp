@@ -1,7 +1,8 @@
 #include "bench/number_list.hpp"
 
-#include <cstdlib>
+#include <cmath>
 
+#include "core/input_text.hpp"
 #include "core/options.hpp"
 
 namespace tb::cli {
@@ -12,10 +13,12 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   while (pos <= text.size()) {
     const auto comma = text.find(',', pos);
     const std::string item = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size()) {
-      throw InputError(what + ": '" + item + "' is not a number (expected a comma-separated list)");
+    double x = 0.0;
+    if (parse_number(item, x) != NumberParse::ok) {  // std::from_chars: independent of the locale
+      throw InputError(what + ": " + quote_input(item) + " is not a number (expected a comma-separated list)");
+    }
+    if (!std::isfinite(x)) {
+      throw InputError(what + ": value " + std::to_string(v.size() + 1) + " = " + quote_input(item) + " is not finite");
     }
     v.push_back(x);
     if (comma == std::string::npos) break;

@@ -2,8 +2,10 @@
 add_library(tunebench_core
   budget.cpp
   constraint_handling.cpp
+  input_text.cpp
   options.cpp
   point_cache.cpp
+  output_file.cpp
   population_stopping.cpp
   problem.cpp
   seeding.cpp

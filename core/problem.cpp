@@ -102,12 +102,18 @@ bool better(const EvalRecord& a, const EvalRecord& b) {
 }
 
 Problem::Problem(AnyModel model, Budget budget, Observer observer)
-    : model_(std::move(model)), budget_(budget), observer_(std::move(observer)), start_(std::chrono::steady_clock::now()) {
+    : model_(std::move(model)), budget_(budget), observer_(std::move(observer)) {
   if (!model_) throw std::invalid_argument("tb::Problem: empty model");
   budget_.validate();
 }
 
+void Problem::start() {
+  start_ = std::chrono::steady_clock::now();
+  started_ = true;
+}
+
 double Problem::elapsed_seconds() const {
+  if (!started_) return 0.0;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
@@ -154,6 +160,7 @@ void Problem::check_point(std::span<const double> x, const char* what) const {
 }
 
 EvalRecord& Problem::begin_record(std::span<const double> x) {
+  if (!started_) start();  // without tb::solve's start(), the clock starts at the first evaluation
   const ProblemInfo& in = info();
   last_complete_ = false;
   last_r_valid_ = false;

@@ -11,7 +11,9 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "core/input_text.hpp"
 #include "core/options.hpp"
+#include "core/output_file.hpp"
 #include "problems/trajectory/grid.hpp"
 
 namespace tb::traj {
@@ -102,7 +104,7 @@ void CsvTrajectory::read(std::istream& in, const std::string& src) {
         if (col[k] == static_cast<std::size_t>(-1)) {
           throw tb::InputError(where + ": header: missing column '" + std::string(kNames[k]) + "' (or '" +
                                std::string(kUnits[k]) + "'); a trajectory file needs t, q, v, a and j, e.g. " +
-                               "'t_s,q_m,v_ms,a_ms2,j_ms3'; got '" + std::string(l) + "'");
+                               "'t_s,q_m,v_ms,a_ms2,j_ms3'; got " + tb::quote_input(l));
         }
       }
       have_header = true;
@@ -115,15 +117,15 @@ void CsvTrajectory::read(std::istream& in, const std::string& src) {
     for (std::size_t k = 0; k < 5; ++k) {
       const std::size_t c = col[k];
       std::string_view f = fields[c];
-      const std::string col_text = "column " + std::to_string(c + 1) + " ('" + header_names[c] + "')";
+      const std::string col_text = "column " + std::to_string(c + 1) + " (" + tb::quote_input(header_names[c], 40) + ")";
       if (!f.empty() && f.front() == '+') f.remove_prefix(1);
       double value = 0.0;
       const auto res = std::from_chars(f.data(), f.data() + f.size(), value);
       if (f.empty() || res.ec != std::errc() || res.ptr != f.data() + f.size()) {
-        throw tb::InputError(where + ": " + col_text + ": '" + std::string(fields[c]) + "' is not a number");
+        throw tb::InputError(where + ": " + col_text + ": " + tb::quote_input(fields[c]) + " is not a number");
       }
       if (!std::isfinite(value)) {
-        throw tb::InputError(where + ": " + col_text + ": '" + std::string(fields[c]) + "' is not finite");
+        throw tb::InputError(where + ": " + col_text + ": " + tb::quote_input(fields[c]) + " is not finite");
       }
       if (k == 0) {
         if (t_.empty() && value != 0.0) {
@@ -158,7 +160,9 @@ RefSample CsvTrajectory::at(double t_s) const {
           hermite(a_[i], j_[i], a_[i + 1], j_[i + 1], h, tau), j_[i] + tau * (j_[i + 1] - j_[i])};
 }
 
-void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s) {
+namespace {
+
+void write_rows(const Trajectory& trajectory, std::ostream& out, double step_s) {
   const UniformGrid grid = make_grid(trajectory.duration_s(), step_s);
   out << "t_s,q_m,v_ms,a_ms2,j_ms3\n";
   char buf[160];
@@ -174,15 +178,19 @@ void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s) {
     *p++ = '\n';
     out.write(buf, p - buf);
   }
+}
+
+}  // namespace
+
+void write_csv(const Trajectory& trajectory, std::ostream& out, double step_s) {
+  write_rows(trajectory, out, step_s);
   if (!out) throw std::runtime_error("write_csv: the output stream failed");
 }
 
 void write_csv(const Trajectory& trajectory, const std::string& path, double step_s) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  write_csv(trajectory, out, step_s);
-  out.close();
-  if (!out) throw std::runtime_error(path + ": write failed");
+  tb::OutputFile file(path);
+  write_rows(trajectory, file.stream(), step_s);
+  file.commit();
 }
 
 }  // namespace tb::traj

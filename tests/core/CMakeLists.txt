@@ -1,7 +1,10 @@
 add_executable(core_tests
   derivative_handle_test.cpp
+  input_text_test.cpp
   options_test.cpp
+  output_file_test.cpp
   problem_handle_test.cpp
+  run_clock_test.cpp
   seeding_test.cpp
   stopping_test.cpp
 )
