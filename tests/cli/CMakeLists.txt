@@ -11,8 +11,10 @@ tunebench_cli_test(solve_json 0 "\"status\": \"success\".*\"stop_reason\": \"max
                    solve --problem sphere:dim=3 --solver firefly:max_generations=20 --seed 1 --json)
 tunebench_cli_test(solve_summary_budget 0 "stop reason  max_evaluations"
                    solve --problem spring --solver firefly --seed 2 --budget 500)
-tunebench_cli_test(solve_save 0 "saved        solve_save.json"
-                   solve --problem sphere:dim=2 --solver firefly:max_generations=5 --save solve_save.json)
+# The saved result is opened and checked: f against the sphere's definition at the saved x, the trace.
+add_test(NAME cli.solve_save
+         COMMAND bash -c "rm -f solve_save.json && '$<TARGET_FILE:tunebench>' solve --problem sphere:dim=2 --solver firefly:max_generations=5 --save solve_save.json && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py' solve-save solve_save.json"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 tunebench_cli_test(error_unknown_solver 2 "unknown solver 'fireflyy'; valid solvers: firefly"
                    solve --problem sphere --solver fireflyy)
 tunebench_cli_test(error_unknown_problem 2 "unknown problem 'sphre'; valid problems: sphere, rosenbrock"
@@ -34,7 +36,11 @@ tunebench_cli_test(paper_bad_solver 2 "unknown solver 'nosuch'" paper --solver n
 # simulate / trajectory / table1 (issues 3 and 4): outputs and errors.
 tunebench_cli_test(simulate_json 0 "\"max_error_m\".*\"rms_error_m\".*\"sim_seconds\""
                    simulate --trajectory poly7 --gains 200,5000,150 --json)
-tunebench_cli_test(simulate_csv 0 "max \\|e\\|" simulate --gains 46.01,3891.38,335.96 --csv sim.csv)
+# The CSV is parsed: one row per sample, t = k Ts, y_d against the poly7 definition, e = y - y_d, and
+# the RMS and max of its columns against the JSON metrics of the same run.
+add_test(NAME cli.simulate_csv
+         COMMAND bash -c "rm -f sim.csv sim.json && '$<TARGET_FILE:tunebench>' simulate --trajectory poly7 --gains 46.01,3891.38,335.96 --csv sim.csv --json > sim.json && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py' simulate-csv sim.csv sim.json"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 tunebench_cli_test(simulate_bad_key 2 "unknown option 'plant.Fcc'; valid options: plant.A1" simulate --set plant.Fcc=3)
 tunebench_cli_test(simulate_bad_gains 2 "expected KP,KD,LAMBDA" simulate --gains 1,2)
 tunebench_cli_test(simulate_bad_trajectory 2 "allowed: poly7, tch" simulate --trajectory nosuch)

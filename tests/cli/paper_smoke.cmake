@@ -18,8 +18,7 @@ foreach(f table1.md table1.csv table1.tex table2.md table2.csv table2.tex runs.c
 endforeach()
 file(READ ${OUT}/table2.csv t2)
 foreach(pattern "Empirical gains \\[10\\] \\(ours\\)" "Optimized gains \\(ours\\)" "Optimized \\(paper\\)"
-                "Maximum trajectory tracking error \\[m\\]" "RMS control signal \\[V\\]" "Kd \\[N s/m\\]"
-                "1.8998e-04" "1.3806e-04" "0.5131")
+                "Maximum trajectory tracking error \\[m\\]" "RMS control signal \\[V\\]" "Kd \\[N s/m\\]")
   if(NOT t2 MATCHES "${pattern}")
     message(FATAL_ERROR "table2.csv lacks '${pattern}':\n${t2}")
   endif()
@@ -39,4 +38,11 @@ endif()
 file(READ ${OUT}/table2.tex tex)
 if(NOT tex MATCHES "\\\\begin\\{tabular\\}" OR NOT tex MATCHES "\\\\toprule")
   message(FATAL_ERROR "table2.tex is not a booktabs table")
+endif()
+# The contents: Table II against the per-seed data of runs.csv, the reduction recomputed, Figure 4's
+# reference against the poly7 definition, Figure 6 against runs.csv, runs/ against runs.csv.
+execute_process(COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/check_outputs.py paper ${OUT}
+                RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "paper outputs do not check out:\n${out}\n${err}")
 endif()
