@@ -97,11 +97,12 @@ TEST(Firefly, SameSeedIsBitwiseIdenticalAnotherSeedDiffers) {
   }
 }
 
-// Success rates over fixed seeds 1..10, stated as rates. Thresholds were set from measured rates with
-// a margin (see docs/firefly.md for the measured figures).
+// Success rates stated as rates, on seeds 101..110: the defaults were chosen on seeds 1..10
+// (docs/firefly.md), so these seeds were not used to tune them. Thresholds sit below the rates measured
+// on these seeds (in each test's comment) with a margin.
 int successes(const std::string& problem, const std::string& solver, double target, tb::Budget budget = {}) {
   int ok = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+  for (std::uint64_t seed = 101; seed <= 110; ++seed) {
     const auto r = tb::test::run(problem, solver, seed, budget);
     ok += r.feasible && r.f <= target;
   }
@@ -109,24 +110,24 @@ int successes(const std::string& problem, const std::string& solver, double targ
 }
 
 TEST(Firefly, SphereFiveReaches1e6InAtLeast9Of10Seeds) {
-  EXPECT_GE(successes("sphere:dim=5", "firefly", 1e-6), 9);
+  EXPECT_GE(successes("sphere:dim=5", "firefly", 1e-6), 9);  // measured 10/10
 }
 
 TEST(Firefly, RastriginTwoFindsTheGlobalBasinInAtLeast9Of10Seeds) {
   // f < 0.5 is only possible in the global basin (the next local minima have f ~ 1).
-  EXPECT_GE(successes("rastrigin:dim=2", "firefly", 0.5), 9);
+  EXPECT_GE(successes("rastrigin:dim=2", "firefly", 0.5), 9);  // measured 10/10
 }
 
-TEST(Firefly, PressureVesselWithin1PercentInAtLeast6Of10Seeds) {
+TEST(Firefly, PressureVesselWithin1PercentInAtLeast5Of10Seeds) {
   tb::Budget b;
   b.max_evaluations = 40000;
-  EXPECT_GE(successes("pressure_vessel", "firefly", 5885.332774 * 1.01, b), 6);
+  EXPECT_GE(successes("pressure_vessel", "firefly", 5885.332774 * 1.01, b), 5);  // measured 7/10
 }
 
 TEST(Firefly, SpringWithin1PercentInAtLeast8Of10Seeds) {
   tb::Budget b;
   b.max_evaluations = 40000;
-  EXPECT_GE(successes("spring", "firefly", 0.012665 * 1.01, b), 8);
+  EXPECT_GE(successes("spring", "firefly", 0.012665 * 1.01, b), 8);  // measured 10/10
 }
 
 }  // namespace
