@@ -13,3 +13,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/stage1_benchmark.cpp)
   add_executable(stage1_benchmark stage1_benchmark.cpp)
   target_link_libraries(stage1_benchmark PRIVATE tunebench_trajectory benchmark::benchmark)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/batch_benchmark.cpp)
+  add_executable(batch_benchmark batch_benchmark.cpp)
+  target_link_libraries(batch_benchmark PRIVATE tunebench_cli benchmark::benchmark)
+endif()

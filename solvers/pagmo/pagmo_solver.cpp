@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -31,6 +32,7 @@
 #include <pagmo/types.hpp>
 
 #include "core/seeding.hpp"
+#include "solvers/pagmo/population_mirror.hpp"
 
 namespace tb {
 
@@ -50,8 +52,9 @@ namespace {
 
 bool native_constraints(const std::string& a) { return a == "gaco" || a == "cstrs_self_adaptive"; }
 bool single_point(const std::string& a) { return a == "simulated_annealing" || a == "compass_search"; }
-/// Run in one evolve() call: their schedule or counters live inside it (header comment).
-bool whole_run(const std::string& a) { return a == "bee_colony" || a == "gwo" || a == "ihs" || single_point(a); }
+/// Run in one evolve() call: their schedule or counters live inside it (header comment); the population
+/// ones are followed by a PopulationMirror.
+bool whole_run(const std::string& a) { return PopulationMirror::mirrors(a) || single_point(a); }
 bool valid_inner(const std::string& a) { return !single_point(a) && a != "gaco" && a != "cstrs_self_adaptive"; }
 
 std::string inner_names() {
@@ -145,11 +148,16 @@ struct TbUdp {
   Problem* p = nullptr;
   const ConstraintHandling* ch = nullptr;
   bool native = false;  // pagmo's constrained fitness vector (gaco, cstrs_self_adaptive)
+  // Told of every fitness call (pagmo's point, its objective value) when set: the PopulationMirror
+  // of the algorithms that run in one evolve() call. Batch calls (initial populations) are not told.
+  const std::function<void(std::span<const double>, double)>* observe = nullptr;
 
   pagmo::vector_double fitness(const pagmo::vector_double& x) const {
     std::vector<double> xs(x.begin(), x.end());
     prepare(xs);
-    return to_fitness(p->evaluate(xs));
+    pagmo::vector_double f = to_fitness(p->evaluate(xs));
+    if (observe != nullptr && *observe) (*observe)(x, f[0]);
+    return f;
   }
   bool has_batch_fitness() const { return true; }
   pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const {
@@ -322,9 +330,9 @@ void PagmoOptions::validate() const {
   if (algorithm == "cstrs_self_adaptive" && !valid_inner(inner)) {
     throw InputError(who + ": inner=" + inner + " is not a population algorithm; allowed: " + inner_names());
   }
-  if (whole_run(algorithm) && (stopping.cv_tol > 0.0 || stopping.move_tol > 0.0)) {
-    throw InputError(who + ": cv_tol and move_tol need a run generation by generation, which " + algorithm +
-                     " does not allow (its schedule spans one evolve call); allowed: cv_tol=0, move_tol=0");
+  if (single_point(algorithm) && (stopping.cv_tol > 0.0 || stopping.move_tol > 0.0)) {
+    throw InputError(who + ": cv_tol and move_tol apply to a population, and " + algorithm +
+                     " moves a single point; allowed: cv_tol=0, move_tol=0");
   }
   if (single_point(algorithm) && stopping.max_generations > 0) {
     throw InputError(who + ": max_generations does not apply to a single-point method; allowed: 0");
@@ -361,10 +369,12 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
   const bool native = native_constraints(a);
   generations_ = 0;
 
+  std::function<void(std::span<const double>, double)> observe;  // set below for the mirrored algorithms
   TbUdp udp;
   udp.p = &problem;
   udp.ch = &o.constraints;
   udp.native = native;
+  udp.observe = &observe;
   pagmo::problem prob{udp};
   if (native && problem.info().n_constraints() > 0) {
     prob.set_c_tol(pagmo::vector_double(problem.info().n_constraints(), problem.info().feasibility_tol));
@@ -377,19 +387,66 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
     pagmo::population pop{prob, pagmo::bfe{pagmo::member_bfe{}}, static_cast<pagmo::population::size_type>(n),
                           pop_seed};
     const ProblemInfo& in = problem.info();
-    if (whole_run(a)) {
-      pagmo::algorithm algo = make_algorithm(a, o, static_cast<unsigned>(gens), algo_seed, budget, d, n);
-      pop = algo.evolve(pop);
-      generations_ = single_point(a) ? 0 : gens;
-      rep.reason = single_point(a) ? StopReason::solver_converged : StopReason::max_generations;
-      rep.iterations = generations_;
-      rep.message = "pagmo " + a + " finished its run";
-      return rep;
-    }
-    // Generation by generation: one evolve() of one generation, then the paper's rules.
     PopulationStopping rules = o.stopping;
     rules.max_generations = gens;
     PopulationMonitor monitor(rules, &problem);
+    std::vector<double> best_t(d);
+    const auto stopped = [&](StopReason reason) {
+      rep.reason = reason;
+      rep.iterations = generations_;
+      rep.message = "pagmo " + a + " stopped after " + std::to_string(generations_) +
+                    " generations: " + std::string(to_string(reason));
+      return rep;
+    };
+    if (single_point(a)) {
+      pagmo::algorithm algo = make_algorithm(a, o, static_cast<unsigned>(gens), algo_seed, budget, d, n);
+      pop = algo.evolve(pop);
+      rep.reason = StopReason::solver_converged;
+      rep.message = "pagmo " + a + " finished its run";
+      return rep;
+    }
+    if (whole_run(a)) {
+      // One evolve() of all generations; the mirror rebuilds the population from the fitness calls and
+      // the rules are applied at the end of every generation (a stop leaves evolve() by an exception).
+      struct RulesMet {
+        StopReason reason;
+      };
+      std::vector<double> f0;
+      for (const auto& f : pop.get_f()) f0.push_back(f[0]);
+      PopulationMirror mirror(a, pop.get_x(), std::move(f0), static_cast<unsigned>(o.limit));
+      observe = [&](std::span<const double> x, double f) {
+        if (!mirror.observe(x, f)) return;
+        generations_ = mirror.generations();
+        std::vector<double> values;
+        for (double v : mirror.f())
+          values.push_back(v >= kPagmoFailedFitness ? std::numeric_limits<double>::infinity() : v);
+        const auto& best = mirror.champion_x();
+        for (std::size_t k = 0; k < d; ++k) best_t[k] = (best[k] - in.lower[k]) / (in.upper[k] - in.lower[k]);
+        if (const auto stop = monitor.after_generation(values, best_t)) throw RulesMet{*stop};
+      };
+      pagmo::algorithm algo = make_algorithm(a, o, static_cast<unsigned>(gens), algo_seed, budget, d, n);
+      StopReason reason = StopReason::max_generations;  // if evolve() returns: the rules end the last generation
+      bool budget_ended = false;
+      try {
+        pop = algo.evolve(pop);
+      } catch (const RulesMet& met) {
+        reason = met.reason;
+      } catch (const StopRun& stop) {
+        reason = stop.reason();  // the budget: reported as tb::solve() reports it, with the mirror's count below
+        budget_ended = true;
+        rep.reason = reason;
+        rep.iterations = generations_;
+        rep.message = "stopped by " + std::string(to_string(reason));
+      }
+      observe = nullptr;
+      if (!budget_ended) stopped(reason);
+      if (mirror.ambiguities() > 0) {
+        rep.message += "; the population mirror met " + std::to_string(mirror.ambiguities()) +
+                       " onlookers whose food source was not determined (solvers/pagmo/population_mirror.hpp)";
+      }
+      return rep;
+    }
+    // Generation by generation: one evolve() of one generation, then the paper's rules.
     pagmo::algorithm algo = [&] {
       if (a != "cstrs_self_adaptive") return make_algorithm(a, o, 1u, algo_seed, budget, d, n);
       // pagmo refuses cstrs_self_adaptive on a problem without constraints ("needs a constrained
@@ -400,20 +457,13 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
       pagmo::algorithm inner = make_algorithm(o.inner, o, 1u, seed32(context.seed, 3), budget, d, n);
       return pagmo::algorithm{pagmo::cstrs_self_adaptive(1u, inner, algo_seed)};
     }();
-    std::vector<double> best_t(d);
     while (true) {
       pop = algo.evolve(pop);
       ++generations_;
       const auto values = population_values(pop, in, native, o.constraints);
       const auto best = pop.champion_x();
       for (std::size_t k = 0; k < d; ++k) best_t[k] = (best[k] - in.lower[k]) / (in.upper[k] - in.lower[k]);
-      if (const auto stop = monitor.after_generation(values, best_t)) {
-        rep.reason = *stop;
-        rep.iterations = generations_;
-        rep.message = "pagmo " + a + " stopped after " + std::to_string(generations_) +
-                      " generations: " + std::string(to_string(*stop));
-        return rep;
-      }
+      if (const auto stop = monitor.after_generation(values, best_t)) return stopped(*stop);
     }
   } catch (const StopRun&) {
     throw;

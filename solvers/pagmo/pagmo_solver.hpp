@@ -18,9 +18,12 @@
 //   keep) are run one generation per evolve() call, and after each one the paper's stopping rules are
 //   applied to the population (PopulationMonitor, as Firefly applies them). bee_colony, gwo and ihs
 //   tie their schedule (GWO's a, IHS's ppar and bw) or counters (ABC's trial limits) to one evolve()
-//   call, so they run in a single evolve() of max_generations generations; the CV and best-move rules
-//   do not apply to them (refused when set). simulated_annealing and compass_search are not population
-//   methods (one evolve, one individual).
+//   call, so they run in a single evolve() of max_generations generations, and their population is
+//   rebuilt from their fitness calls (solvers/pagmo/population_mirror.hpp); the same rules are applied
+//   to it at the end of every generation (ihs, like sea: one new individual per generation). A stop
+//   leaves evolve() by an exception from the fitness call that ended the generation.
+//   simulated_annealing and compass_search are not population methods (one evolve, one individual;
+//   cv_tol, move_tol and max_generations are refused for them).
 // - Budget: tb::StopRun from Problem passes through pagmo (single-threaded C++; no pagmo thread pool is
 //   used: the problem declares thread_safety::none, so pagmo never copies it into threads).
 // - Constraints: gaco and cstrs_self_adaptive take them natively (pagmo's constrained fitness vector,

@@ -191,9 +191,46 @@ TEST(Pagmo, PaperStoppingRulesEndTheRunGenerationByGeneration) {
     EXPECT_EQ(g.stop_reason, tb::StopReason::max_generations);
     EXPECT_EQ(g.iterations, 7);
   }
-  // The algorithms that cannot be stepped refuse the CV and move rules.
-  EXPECT_THROW(tb::test::solvers().make("pagmo:algorithm=gwo,cv_tol=1e-3"), tb::InputError);
+  // The single-point methods refuse the population rules.
+  EXPECT_THROW(tb::test::solvers().make("pagmo:algorithm=compass_search,cv_tol=1e-3"), tb::InputError);
   EXPECT_THROW(tb::test::solvers().make("pagmo:algorithm=compass_search,max_generations=5"), tb::InputError);
+}
+
+// gwo, bee_colony and ihs run in one evolve() call; their population is mirrored from the fitness calls
+// (PagmoMirror.* checks the mirror against pagmo) and the same rules end them at a generation's end:
+// the evaluations are the initial population plus whole generations (gwo: population per generation,
+// ihs: one), and the logged CV and best moves are those of the rule.
+TEST(Pagmo, PaperStoppingRulesEndTheOneCallAlgorithmsAtAGenerationsEnd) {
+  const int np = tb::pagmo_population("gwo", 3, 100000);
+  for (const char* a : {"gwo", "ihs"}) {
+    SCOPED_TRACE(a);
+    const auto r = run_pagmo("sphere:dim=3", std::string("pagmo:algorithm=") + a + ",cv_tol=0.05", 5, 100000);
+    EXPECT_EQ(r.stop_reason, tb::StopReason::population_cv);
+    ASSERT_EQ(static_cast<std::int64_t>(r.generations.size()), r.iterations);
+    ASSERT_GT(r.iterations, 1);
+    EXPECT_EQ(r.evaluations, np + r.iterations * (std::string(a) == "gwo" ? np : 1));
+    EXPECT_LT(r.generations.back().cv, 0.05);
+    for (std::size_t i = 0; i + 1 < r.generations.size(); ++i) EXPECT_GE(r.generations[i].cv, 0.05) << i;
+    for (std::size_t i = 0; i < r.generations.size(); ++i) {
+      EXPECT_EQ(r.generations[i].evaluations,
+                np + static_cast<std::int64_t>(i + 1) * (std::string(a) == "gwo" ? np : 1));
+    }
+  }
+  for (const char* a : {"gwo", "bee_colony", "ihs"}) {
+    SCOPED_TRACE(a);
+    // The best-move rule: the best moved less than 1e-3 (normalised) in 3 consecutive generations.
+    const auto m = run_pagmo("sphere:dim=3", std::string("pagmo:algorithm=") + a + ",move_tol=1e-3", 5, 100000);
+    EXPECT_EQ(m.stop_reason, tb::StopReason::best_stagnation);
+    EXPECT_LT(m.evaluations, 100000);
+    ASSERT_GE(m.generations.size(), 3u);
+    for (std::size_t i = m.generations.size() - 3; i < m.generations.size(); ++i) {
+      EXPECT_LT(m.generations[i].best_move, 1e-3);
+    }
+    const auto g = run_pagmo("sphere:dim=3", std::string("pagmo:algorithm=") + a + ",max_generations=7", 5, 100000);
+    EXPECT_EQ(g.stop_reason, tb::StopReason::max_generations);
+    EXPECT_EQ(g.iterations, 7);
+    EXPECT_EQ(g.generations.size(), 7u);
+  }
 }
 
 TEST(Pagmo, PopulationAndGenerationsFollowTheBudget) {
