@@ -2,7 +2,8 @@
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder
 # (build-asan, RelWithDebInfo without NDEBUG, so that assert() and the libraries' own checks, e.g.
 # xsimd's, are live; benchmarks off). Any sanitizer report fails the run. Run by .ci/run;
-# takes about 10 minutes on 2 cores the first time, seconds when nothing changed. See docs/robustness.md.
+# takes about 20 minutes on 2 cores the first time (most of it the build), seconds when nothing changed.
+# See docs/robustness.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh  # packages, and the normal build (tests/fuzz and the CLI tests need nothing more)
@@ -14,10 +15,19 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 flags+=" -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 if [ ! -f build-asan/build.ninja ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUNEBENCH_BUILD_BENCHMARKS=OFF \
-        -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g"
+        -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
 fi
 cmake --build build-asan -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# Tests labelled "slow" are left out here (none are today; see tests/CMakeLists.txt).
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE slow
+# Left out here, run by the README's test command only: the tests labelled "slow" (the smoke suites,
+# the paper reproduction, the installed package) and the heaviest numerical tests below, which spend
+# minutes under the sanitizers repeating code paths that lighter tests also take (the derivative
+# solvers on stage 2: ServoDerivatives.* and AdapterOptima.*; pagmo on stage 2: Pagmo.* on the classic
+# problems; the report: cli.report_hand_store; the suites' dry runs: the runner's tests). Together they
+# took 844 of the 1334 s of sanitizer test time (CTestCostData.txt of build-asan, 2026-12-19), and CI must
+# fit in 90 minutes on machines up to twice as slow as the one they were measured on.
+heavy='^(Stage2Gradient\.SlsqpIpoptAndCeresWithExactDerivativesReachFireflysBestWithinOnePercent'
+heavy+='|Pagmo\.DeAndCmaesReachTheStageTwoPaperBoxOptimumWithinOnePercent|Pagmo\.StageTwoSmoke'
+heavy+='|cli\.report_smoke|cli\.suite_paper_resolves|cli\.suite_study_resolves)$'
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE slow -E "$heavy"
