@@ -2,7 +2,7 @@
 # The whole test suite under AddressSanitizer and UndefinedBehaviorSanitizer, in its own build folder
 # (build-asan, RelWithDebInfo without NDEBUG, so that assert() and the libraries' own checks, e.g.
 # xsimd's, are live; benchmarks off). Any sanitizer report fails the run. Run by .ci/run;
-# takes about 20 minutes on 2 cores the first time (most of it the build), seconds when nothing changed.
+# takes about 25 minutes on 2 cores the first time (most of it the build), seconds when nothing changed.
 # See docs/robustness.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,7 +15,7 @@ flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-po
 flags+=" -DEIGEN_MAX_ALIGN_BYTES=16 -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
 if [ ! -f build-asan/build.ninja ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTUNEBENCH_BUILD_BENCHMARKS=OFF \
-        -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
+        -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g"
 fi
 cmake --build build-asan -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
