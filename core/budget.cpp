@@ -1,5 +1,6 @@
 #include "core/budget.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -52,6 +53,15 @@ void Budget::validate() const {
   if (target && !std::isfinite(*target)) {
     throw InputError("budget: target must be finite");
   }
+}
+
+std::int64_t derivative_free_evaluations(const Budget& b) {
+  std::int64_t n = b.max_evaluations;
+  if (b.max_evaluation_equivalents > 0.0) {
+    const auto eq = static_cast<std::int64_t>(std::floor(b.max_evaluation_equivalents));
+    n = n > 0 ? std::min(n, eq) : eq;
+  }
+  return n;
 }
 
 }  // namespace tb

@@ -41,4 +41,10 @@ struct Budget {
   void validate() const;
 };
 
+/// The objective evaluations a solver that takes no derivatives may spend under `b`: max_evaluations,
+/// or floor(max_evaluation_equivalents) (each such evaluation costs one equivalent), the smaller when
+/// both are set; 0 when neither is (no evaluation limit). For solvers that size their run from the
+/// budget (pagmo's population and generations).
+std::int64_t derivative_free_evaluations(const Budget& b);
+
 }  // namespace tb

@@ -136,7 +136,7 @@ SolverReport FireflySolver::run(Problem& problem, const RunContext& context) {
   const std::size_t d = problem.dim();
   const std::size_t n = static_cast<std::size_t>(o.population);
   const Budget& budget = problem.budget();
-  if (o.stopping.max_generations == 0 && budget.max_evaluations == 0 && budget.max_seconds == 0.0) {
+  if (o.stopping.max_generations == 0 && derivative_free_evaluations(budget) == 0 && budget.max_seconds == 0.0) {
     throw InputError("solver 'firefly': max_generations=0 needs an evaluation or time budget, or the run never ends");
   }
   Rng rng(context.seed);

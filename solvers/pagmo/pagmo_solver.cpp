@@ -363,7 +363,7 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
   const std::string& a = o.algorithm;
   const std::string& stepped = a == "cstrs_self_adaptive" ? o.inner : a;  // the algorithm of one generation
   const std::size_t d = problem.dim();
-  const std::int64_t budget = problem.budget().max_evaluations;
+  const std::int64_t budget = derivative_free_evaluations(problem.budget());  // evaluations or equivalents
   const int n = o.population > 0 ? o.population : pagmo_population(stepped, d, budget);
   const int gens = o.stopping.max_generations > 0 ? o.stopping.max_generations : pagmo_generations(stepped, n, budget);
   const bool native = native_constraints(a);

@@ -156,6 +156,31 @@ TEST(Pagmo, TheBudgetIsNeverExceededAndIsSpentExactlyWhenTheRunIsLonger) {
   }
 }
 
+// A budget in evaluation equivalents sizes the run as the same number of evaluations does (pagmo takes
+// no gradients: an evaluation is one equivalent). Before, only max_evaluations was read, so under an
+// equivalents budget cmaes and xnes ran pagmo's unbudgeted 100 generations (707 of 1000 evaluations on
+// dimension 3) and gwo and ihs scheduled 100 generations.
+TEST(Pagmo, AnEquivalentsBudgetSizesTheRunLikeAnEvaluationBudget) {
+  EXPECT_EQ(tb::derivative_free_evaluations(tb::Budget{.max_evaluation_equivalents = 1000.7}), 1000);
+  EXPECT_EQ(tb::derivative_free_evaluations(tb::Budget{.max_evaluations = 900, .max_evaluation_equivalents = 1000}),
+            900);
+  EXPECT_EQ(tb::derivative_free_evaluations(tb::Budget{.max_seconds = 5.0}), 0);
+  const tb::AnyModel model = tb::test::problems().make("rosenbrock:dim=3");
+  for (const char* a : {"cmaes", "xnes", "gwo", "ihs", "de"}) {
+    SCOPED_TRACE(a);
+    const auto s = tb::test::solvers().make(std::string("pagmo:algorithm=") + a);
+    tb::Problem by_evaluations(model, tb::Budget{.max_evaluations = 1000});
+    tb::Problem by_equivalents(model, tb::Budget{.max_evaluation_equivalents = 1000});
+    const tb::RunContext c{.seed = 11};
+    const auto e = tb::solve(*s, by_evaluations, c);
+    const auto q = tb::solve(*s, by_equivalents, c);
+    EXPECT_GE(e.evaluations, 990);  // the budget is spent, up to the last partial generation
+    EXPECT_EQ(q.evaluations, e.evaluations);
+    EXPECT_EQ(q.f, e.f);
+    EXPECT_EQ(q.x, e.x);
+  }
+}
+
 TEST(Pagmo, ConstraintRouteIsReported) {
   for (const auto& a : tb::pagmo_algorithm_names()) {
     const bool native = a == "gaco" || a == "cstrs_self_adaptive";
