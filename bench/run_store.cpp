@@ -78,6 +78,9 @@ nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& r
   j["repetition"] = run.repetition;
   j["suite_hash"] = suite.hash;
   j["budget"] = suite.canonical["problems"][run.problem]["budget"];
+  // The program that computed this run: a campaign resumed over several sittings may mix builds, and
+  // the manifest names only the first.
+  j["build_revision"] = build_info()["git_revision"];
   return j;
 }
 

@@ -106,6 +106,9 @@ def check_store(store, suite):
         r = json.load(open(os.path.join(store, "runs", row["run_id"] + ".json")))
         where = f"{store}: run {row['run_id']}"
         check(r["suite_hash"] == manifest["suite_hash"], f"{where}: suite_hash differs from the manifest's")
+        # One program made this store: each run names it, as the manifest does.
+        check(r.get("build_revision") == manifest["build"]["git_revision"],
+              f"{where}: build_revision {r.get('build_revision')!r}, the manifest's {manifest['build']['git_revision']!r}")
         check(r["problem"] == row["problem"] and r["solver"] == row["solver"], f"{where}: problem/solver differ from runs.csv")
         check(str(r["repetition"]) == row["repetition"], f"{where}: repetition differs")
         check(float(row["f_best"]) == r["f"], f"{where}: f_best {row['f_best']} vs the run file's {r['f']}")
