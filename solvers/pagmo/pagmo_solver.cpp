@@ -391,6 +391,12 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
     rules.max_generations = gens;
     PopulationMonitor monitor(rules, &problem);
     std::vector<double> best_t(d);
+    // The rules after a generation, as for Firefly: the population's values and the best point so far
+    // in bounds-normalised coordinates.
+    const auto rules_after_generation = [&](std::span<const double> values, std::span<const double> best) {
+      for (std::size_t k = 0; k < d; ++k) best_t[k] = (best[k] - in.lower[k]) / (in.upper[k] - in.lower[k]);
+      return monitor.after_generation(values, best_t);
+    };
     const auto stopped = [&](StopReason reason) {
       rep.reason = reason;
       rep.iterations = generations_;
@@ -420,9 +426,7 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
         std::vector<double> values;
         for (double v : mirror.f())
           values.push_back(v >= kPagmoFailedFitness ? std::numeric_limits<double>::infinity() : v);
-        const auto& best = mirror.champion_x();
-        for (std::size_t k = 0; k < d; ++k) best_t[k] = (best[k] - in.lower[k]) / (in.upper[k] - in.lower[k]);
-        if (const auto stop = monitor.after_generation(values, best_t)) throw RulesMet{*stop};
+        if (const auto stop = rules_after_generation(values, mirror.champion_x())) throw RulesMet{*stop};
       };
       pagmo::algorithm algo = make_algorithm(a, o, static_cast<unsigned>(gens), algo_seed, budget, d, n);
       StopReason reason = StopReason::max_generations;  // if evolve() returns: the rules end the last generation
@@ -461,9 +465,7 @@ SolverReport PagmoSolver::run(Problem& problem, const RunContext& context) {
       pop = algo.evolve(pop);
       ++generations_;
       const auto values = population_values(pop, in, native, o.constraints);
-      const auto best = pop.champion_x();
-      for (std::size_t k = 0; k < d; ++k) best_t[k] = (best[k] - in.lower[k]) / (in.upper[k] - in.lower[k]);
-      if (const auto stop = monitor.after_generation(values, best_t)) return stopped(*stop);
+      if (const auto stop = rules_after_generation(values, pop.champion_x())) return stopped(*stop);
     }
   } catch (const StopRun&) {
     throw;
