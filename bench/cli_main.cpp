@@ -132,7 +132,14 @@ int tb::cli_main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a benchmark suite (TOML) into a resumable run store (docs/runner.md)");
   run->add_option("suite", run_args.suite, "the suite file (TOML)")->required();
   run->add_option("--out", run_args.out, "run store folder (default: the suite's 'output')");
-  run->add_option("--threads", run_threads_text, "runs in parallel, 1 <= N <= 1024")->capture_default_str();
+  std::string in_flight_text = "0";
+  run->add_option("--threads", run_threads_text, "cores used (threads that simulate), 1 <= N <= 1024")
+      ->capture_default_str();
+  run->add_option("--runs-in-flight", in_flight_text,
+                  "runs at once, sharing the threads' SIMD lanes; 0: 4 x lanes x threads, at most 4096")
+      ->capture_default_str();
+  run->add_flag("!--no-lane-sharing", run_args.lane_sharing,
+                "one run per thread, each simulating on its own (no lanes shared across runs)");
   run->add_flag("--resume", run_args.resume, "complete the campaign in --out: skip the runs already there");
   run->add_option("--shard", shard_text, "I/N: only the runs with index % N == I (cluster job arrays)");
   run->add_flag("--dry-run", run_args.dry_run, "list the runs and an estimated cost; run and write nothing");
@@ -195,6 +202,13 @@ int tb::cli_main(int argc, char** argv) {
                              " is out of range; allowed: [1, " + std::to_string(kMaxRunThreads) + "]");
       }
       run_args.threads = static_cast<int>(threads);
+      const std::int64_t in_flight = tb::parse_int64_or_throw(in_flight_text, "--runs-in-flight");
+      if (in_flight < 0 || in_flight > kMaxRunsInFlight) {
+        throw tb::InputError("run: --runs-in-flight = " + tb::quote_input(in_flight_text) +
+                             " is out of range; allowed: 0 (automatic) or [1, " + std::to_string(kMaxRunsInFlight) +
+                             "]");
+      }
+      run_args.runs_in_flight = static_cast<int>(in_flight);
       if (!shard_text.empty()) {
         const auto slash = shard_text.find('/');
         const std::string bad = "run: --shard = " + tb::quote_input(shard_text) + " must be I/N with 0 <= I < N";

@@ -7,6 +7,11 @@
 //   independent of every other (its own Problem handle, its own Solver object, a seed derived from what
 //   identifies it), so the results do not depend on the thread count; the problem models are built
 //   once and shared read-only. Ipopt's MUMPS is serialised by the adapter's own mutex.
+// - Lane sharing (default): the runs in flight (--runs-in-flight, default 4 x SIMD lanes x --threads)
+//   hand their simulations to one servo::LanePool of --threads workers, which packs lanes from
+//   different runs together. Every simulation's result is the one it gets alone, bit for bit, so the
+//   results are those of --no-lane-sharing; only the cores are better used. A run's wall_seconds then
+//   counts the time it waited for the others (each run file records its runs_in_flight).
 // - A run that throws (a solver bug, never a budget or a diverged simulation: those are data) writes
 //   no file; the others go on, and the command ends with exit 1 naming it. --resume retries it.
 // - Ctrl-C: bench/interrupt removes the temporary files of the runs in flight and exits 130; a run
@@ -25,6 +30,7 @@
 #include <cstdio>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "bench/commands.hpp"
@@ -35,6 +41,7 @@
 #include "bench/suite.hpp"
 #include "core/output_file.hpp"
 #include "core/seeding.hpp"
+#include "problems/servo/lane_pool.hpp"
 
 namespace tb::cli {
 namespace {
@@ -250,14 +257,40 @@ int run_run(const RunArgs& args_in) {
   std::mutex errors_mutex;
   std::vector<std::string> errors;
   std::atomic<std::size_t> usable{0};
+  // Lane sharing: the pool's workers do the simulations of every run in flight.
+  std::optional<servo::LanePool> lanes;
+  int in_flight = args.threads;
+  // Only where every problem simulates in the pool (any other work would run on the runs' own threads,
+  // more of them than cores) and no run has a time budget (it would count the waits for lanes).
+  std::string no_sharing;
+  for (const SuiteRun* r : pending) {
+    const SuiteProblem& p = suite.problems[r->problem];
+    if (!p.model.info().computes_in_lane_pool) {
+      no_sharing = "problem " + p.label + " computes outside the lane pool";
+    } else if (p.budget.max_seconds > 0.0) {
+      no_sharing = "problem " + p.label + " has a time budget";
+    }
+    if (!no_sharing.empty()) break;
+  }
+  if (args.lane_sharing && !no_sharing.empty()) {
+    std::fprintf(stderr, "run: lane sharing off (one run per thread): %s\n", no_sharing.c_str());
+  }
+  if (args.lane_sharing && no_sharing.empty() && !pending.empty()) {
+    in_flight = args.runs_in_flight > 0 ? args.runs_in_flight
+                                        : kRunsInFlightPerLane * servo::simulate_batch_width() * args.threads;
+    lanes.emplace(args.threads);
+    std::fprintf(stderr, "run: lane sharing: %d runs in flight, %d simulation thread%s of %d SIMD lanes\n", in_flight,
+                 args.threads, args.threads == 1 ? "" : "s", servo::simulate_batch_width());
+  }
   auto worker = [&] {
+    const servo::LanePool::Use use(lanes ? &*lanes : nullptr);
     for (std::size_t k = next++; k < pending.size(); k = next++) {
       const SuiteRun& run = *pending[k];
       const SuiteProblem& problem = suite.problems[run.problem];
       try {
         std::unique_ptr<Solver> solver = solvers.make(suite.solvers[run.solver].spec);
         const Result r = solve_seeded(*solver, problem.model, problem.budget, suite.seed, run.repetition);
-        save_json(run_json(suite, run, r), run_file_path(out, run).string());
+        save_json(run_json(suite, run, r, in_flight), run_file_path(out, run).string());
         if (r.status != Status::failure) ++usable;
         progress.finished(run, suite, &r, "");
       } catch (const std::exception& e) {
@@ -274,10 +307,21 @@ int run_run(const RunArgs& args_in) {
   };
   {
     std::vector<std::jthread> pool;
-    const int n = std::min<int>(args.threads, static_cast<int>(std::max<std::size_t>(pending.size(), 1)));
+    const int n = std::min<int>(in_flight, static_cast<int>(std::max<std::size_t>(pending.size(), 1)));
     for (int t = 0; t < n; ++t) pool.emplace_back(worker);
   }
   progress.end();
+  if (lanes) {
+    const servo::LanePool::Counts c = lanes->counts();
+    auto ratio = [](std::uint64_t a, std::uint64_t b) {
+      return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
+    };
+    std::fprintf(stderr,
+                 "run: lane sharing: %llu packs of %d lanes, %.2f lanes used per pack, %.0f %% of the lanes' substeps "
+                 "used; %llu whole tasks\n",
+                 static_cast<unsigned long long>(c.packs), servo::simulate_batch_width(), ratio(c.lanes_used, c.packs),
+                 100.0 * ratio(c.lane_substeps, c.pack_substeps), static_cast<unsigned long long>(c.tasks));
+  }
 
   if (!errors.empty()) {
     for (const auto& e : errors) std::fprintf(stderr, "run: error: %s\n", e.c_str());

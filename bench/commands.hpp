@@ -114,7 +114,9 @@ namespace tb::cli {
 struct RunArgs {
   std::string suite;            ///< the suite file (TOML)
   std::string out;              ///< run store folder; empty: the suite's `output`
-  int threads = 1;              ///< worker threads (runs in parallel), >= 1
+  int threads = 1;              ///< cores used: worker threads, >= 1
+  bool lane_sharing = true;     ///< runs in flight share SIMD lanes (servo::LanePool); false: one run per thread
+  int runs_in_flight = 0;       ///< with lane sharing: runs at once; 0: kRunsInFlightPerLane x lanes x threads
   bool resume = false;          ///< continue the campaign in --out (skips the runs already complete)
   std::size_t shard_index = 0;  ///< --shard I/N: run only the runs with index % N == I
   std::size_t shard_count = 1;
@@ -125,6 +127,10 @@ int run_run(const RunArgs& args);
 
 /// Largest --threads (far above any machine this runs on; a typo is likelier).
 inline constexpr int kMaxRunThreads = 1024;
+/// Default runs in flight per SIMD lane and thread under lane sharing (docs/runner.md, "Lane sharing").
+inline constexpr int kRunsInFlightPerLane = 4;
+/// Largest --runs-in-flight (each is a thread that mostly waits).
+inline constexpr int kMaxRunsInFlight = 4096;
 
 }  // namespace tb::cli
 

@@ -71,7 +71,7 @@ void write_manifest(const fs::path& dir, const nlohmann::json& manifest) {
 
 fs::path run_file_path(const fs::path& dir, const SuiteRun& run) { return dir / "runs" / (run.id + ".json"); }
 
-nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& result) {
+nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& result, int runs_in_flight) {
   nlohmann::json j = result_to_json(result, suite.seed);
   j["run_id"] = run.id;
   j["index"] = run.index;
@@ -81,6 +81,9 @@ nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& r
   // The program that computed this run: a campaign resumed over several sittings may mix builds, and
   // the manifest names only the first.
   j["build_revision"] = build_info()["git_revision"];
+  // Runs computed at the same time in this process (1 per thread without lane sharing): wall_seconds and
+  // the trace's elapsed times include the waits for the others' lanes.
+  j["runs_in_flight"] = runs_in_flight;
   return j;
 }
 

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 fs::path run_file_path(const fs::path& dir, const SuiteRun& run);
 
 /// The JSON of a finished run as the store keeps it.
-nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& result);
+nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& result, int runs_in_flight);
 
 /// True when the run's file exists, parses and is the file of this run (run_id, problem, solver,
 /// repetition and suite_hash match). A file that exists but is not (damaged by hand, or of another

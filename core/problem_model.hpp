@@ -64,6 +64,10 @@ struct ProblemInfo {
   /// Problem::evaluation_equivalents() = evaluations + derivative_cost * gradient_evaluations is the
   /// cost in evaluate() calls. Only read when the model has derivatives (>= 0, finite).
   double derivative_cost = 1.0;
+  /// True when the model's evaluations do all their work in a servo::LanePool when the calling thread
+  /// has one (problems/servo/lane_pool.hpp): the runner's lane sharing, which runs more runs at once
+  /// than it has threads, is used only on such problems, so that no other work crowds the cores.
+  bool computes_in_lane_pool = false;
 
   std::size_t dim() const { return lower.size(); }
   std::size_t n_constraints() const { return n_eq + n_ineq; }

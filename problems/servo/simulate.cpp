@@ -9,6 +9,7 @@
 
 #include "core/options.hpp"
 #include "problems/servo/loop_damping.hpp"
+#include "problems/servo/lane_pool.hpp"
 #include "problems/servo/simulate_impl.hpp"
 
 namespace tb::servo {
@@ -282,6 +283,9 @@ void refine(const PlantParams& plant, const ControllerParams& ctrl, const Gains&
 
 SimResult simulate(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
                    const SampledReference& reference, const SimOptions& options) {
+  if (LanePool* pool = LanePool::current()) {
+    return std::move(pool->simulate(plant, ctrl, std::span<const Gains>(&gains, 1), reference, options).front());
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   SimResult res;
   const detail::RunPlan plan = detail::plan_run(plant, ctrl, gains, reference, options, res);

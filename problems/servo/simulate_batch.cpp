@@ -12,6 +12,7 @@
 #include <chrono>
 #include <vector>
 
+#include "problems/servo/lane_pool.hpp"
 #include "problems/servo/scalar_simd.hpp"
 #include "problems/servo/simulate_impl.hpp"
 
@@ -39,6 +40,7 @@ int simulate_batch_width() { return W; }
 std::vector<SimResult> simulate_batch(const PlantParams& plant, const ControllerParams& ctrl,
                                       std::span<const Gains> gains, const SampledReference& reference,
                                       const SimOptions& options) {
+  if (LanePool* pool = LanePool::current()) return pool->simulate(plant, ctrl, gains, reference, options);
   std::vector<SimResult> out(gains.size());
   if (options.record_series) {
     // The per-sample series are kept for one simulation at a time.

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "problems/servo/lane_pool.hpp"
 #include "problems/servo/scalar_jet.hpp"
 #include "problems/servo/simulate_impl.hpp"
 
@@ -26,6 +27,12 @@ std::array<double, 3> rms_grad(const Jet3& sum_sq, double n) {
 SimResult simulate_with_derivatives(const PlantParams& plant, const ControllerParams& ctrl, const Gains& gains,
                                     const SampledReference& reference, const SimOptions& options, GainDerivatives& d,
                                     bool per_sample) {
+  if (LanePool* pool = LanePool::current()) {
+    // No lanes for the derivative pass: a whole task on one of the pool's workers.
+    SimResult res;
+    pool->run([&] { res = simulate_with_derivatives(plant, ctrl, gains, reference, options, d, per_sample); });
+    return res;
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   d = GainDerivatives{};
   SimResult res;

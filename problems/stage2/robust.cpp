@@ -70,6 +70,7 @@ RobustStage2Model::RobustStage2Model(Stage2Options options, std::shared_ptr<cons
   info_.metric_names = {"tuning_mean_f_m", "tuning_worst_f_m", "tuning_diverged", "tuning_worst_plant",
                         "substeps_per_period_max"};
   info_.final_metric_names = heldout_metric_names();
+  info_.computes_in_lane_pool = true;  // every evaluation is servo::simulate*() on each tuning plant
   samples_ = sample_reference(options_, *reference_);
   tuning_ = tuning_variations(options_.tuning_samples, static_cast<std::uint64_t>(options_.tuning_seed));
   for (const PlantVariation& v : tuning_) {

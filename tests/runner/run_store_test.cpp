@@ -91,7 +91,7 @@ TEST(RunStore, RunCompleteOnlyForTheRunsOwnIntactFile) {
   ASSERT_EQ(open_error(d.path, s, false), "");
   const tb::SuiteRun& r0 = s.runs[0];
   EXPECT_FALSE(tb::run_complete(d.path, s, r0));
-  tb::save_json(tb::run_json(s, r0, run_one(s, r0)), tb::run_file_path(d.path, r0).string());
+  tb::save_json(tb::run_json(s, r0, run_one(s, r0), 1), tb::run_file_path(d.path, r0).string());
   EXPECT_TRUE(tb::run_complete(d.path, s, r0));
   EXPECT_FALSE(tb::run_complete(d.path, s, s.runs[1]));
   // A truncated file (written by something else than the store) is not complete, and says why.
@@ -101,7 +101,7 @@ TEST(RunStore, RunCompleteOnlyForTheRunsOwnIntactFile) {
   EXPECT_FALSE(tb::run_complete(d.path, s, r0, &why));
   EXPECT_THAT(why, HasSubstr("is not valid JSON"));
   // The file of run 1 under run 0's name is not run 0's.
-  tb::save_json(tb::run_json(s, s.runs[1], run_one(s, s.runs[1])), tb::run_file_path(d.path, r0).string());
+  tb::save_json(tb::run_json(s, s.runs[1], run_one(s, s.runs[1]), 1), tb::run_file_path(d.path, r0).string());
   EXPECT_FALSE(tb::run_complete(d.path, s, r0, &why));
   EXPECT_THAT(why, HasSubstr("is not the file of run " + r0.id));
 }
@@ -138,7 +138,7 @@ TEST(RunStore, TablesHaveOneRowPerRunWithItsValues) {
   std::vector<tb::Result> results;
   for (const auto& r : s.runs) {
     results.push_back(run_one(s, r));
-    tb::save_json(tb::run_json(s, r, results.back()), tb::run_file_path(d.path, r).string());
+    tb::save_json(tb::run_json(s, r, results.back(), 1), tb::run_file_path(d.path, r).string());
   }
   tb::assemble_tables(d.path, s);
   std::ifstream in(d.path / "runs.csv");

@@ -5,6 +5,7 @@ add_executable(servo_tests
   accuracy_test.cpp
   derivatives_test.cpp
   simd_test.cpp
+  lane_pool_test.cpp
   sensors_test.cpp
   report_config_test.cpp
 )
