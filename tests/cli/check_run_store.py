@@ -80,6 +80,7 @@ def without_timing(rows):
 def strip_timing(run_json):
     j = dict(run_json)
     j.pop("wall_seconds", None)
+    j.pop("runs_in_flight", None)  # how the run was scheduled (a resumed stage-2 run may share lanes)
     cols = j.get("trace_columns", [])
     if "elapsed_s" in cols:
         i = cols.index("elapsed_s")
