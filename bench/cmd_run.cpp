@@ -3,10 +3,11 @@
 // layout, resume semantics and exit codes.
 //
 // Choices (named here and in docs/runner.md):
-// - Threads: std::jthread workers take the next pending run from one atomic counter. A run is
+// - Threads: std::jthread workers take the next pending run from one queue (bench/run_queue.hpp). A run is
 //   independent of every other (its own Problem handle, its own Solver object, a seed derived from what
 //   identifies it), so the results do not depend on the thread count; the problem models are built
-//   once and shared read-only. Ipopt's MUMPS is serialised by the adapter's own mutex.
+//   once and shared read-only. Ipopt's MUMPS is serialised by the adapter's own mutex; the runs of
+//   such a solver (Capabilities::serialised) are started one at a time, the others go ahead of them.
 // - Lane sharing (default): the runs in flight (--runs-in-flight, default 4 x SIMD lanes x --threads)
 //   hand their simulations to one servo::LanePool of --threads workers, which packs lanes from
 //   different runs together. Every simulation's result is the one it gets alone, bit for bit, so the
@@ -37,6 +38,7 @@
 #include "bench/distributed.hpp"
 #include "bench/registration.hpp"
 #include "bench/result_json.hpp"
+#include "bench/run_queue.hpp"
 #include "bench/run_store.hpp"
 #include "bench/suite.hpp"
 #include "core/output_file.hpp"
@@ -253,7 +255,14 @@ int run_run(const RunArgs& args_in) {
   SolverRegistry solvers("solver");
   register_solvers(solvers);
   Progress progress(mine.size(), complete);
-  std::atomic<std::size_t> next{0};
+  // Runs of a serialised solver (Ipopt) take turns; the runs after them go first (bench/run_queue.hpp).
+  std::vector<bool> serialised_solver(suite.solvers.size());
+  for (std::size_t s = 0; s < suite.solvers.size(); ++s) {
+    serialised_solver[s] = solvers.make(suite.solvers[s].spec)->capabilities().serialised;
+  }
+  std::vector<bool> serialised;
+  for (const SuiteRun* r : pending) serialised.push_back(serialised_solver[r->solver]);
+  RunQueue queue(std::move(serialised));
   std::mutex errors_mutex;
   std::vector<std::string> errors;
   std::atomic<std::size_t> usable{0};
@@ -284,7 +293,7 @@ int run_run(const RunArgs& args_in) {
   }
   auto worker = [&] {
     const servo::LanePool::Use use(lanes ? &*lanes : nullptr);
-    for (std::size_t k = next++; k < pending.size(); k = next++) {
+    for (std::size_t k = queue.next(pending.size()); k < pending.size(); k = queue.next(k)) {
       const SuiteRun& run = *pending[k];
       const SuiteProblem& problem = suite.problems[run.problem];
       try {

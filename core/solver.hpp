@@ -26,6 +26,10 @@ struct Capabilities {
   /// Its start point is drawn from RunContext::seed (start=random), so runs with other seeds start
   /// elsewhere (what restarts need from a deterministic local solver).
   bool random_start = false;
+  /// Its runs take turns in a process (a library that is not thread-safe: Ipopt with MUMPS holds a
+  /// process-wide mutex for the whole solve). The runner starts such a run only when no other is in
+  /// flight, so that the others' threads do not wait for the mutex.
+  bool serialised = false;
   /// Appended to a refusal by tb::solve(), e.g. the list of problems a least-squares solver serves.
   std::string refusal_hint;
 };

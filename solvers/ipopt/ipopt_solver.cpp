@@ -256,6 +256,7 @@ Capabilities IpoptSolver::capabilities() const {
   c.native_equality = true;
   c.native_inequality = true;
   c.random_start = options_.local_options.start == "random";
+  c.serialised = true;  // ipopt_mutex(): MUMPS is not thread-safe
   c.refusal_hint = "problems with derivatives, which Ipopt serves: " + served_;
   return c;
 }
