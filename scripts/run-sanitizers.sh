@@ -29,5 +29,8 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # fit in 90 minutes on machines up to twice as slow as the one they were measured on.
 heavy='^(Stage2Gradient\.SlsqpIpoptAndCeresWithExactDerivativesReachFireflysBestWithinOnePercent'
 heavy+='|Pagmo\.DeAndCmaesReachTheStageTwoPaperBoxOptimumWithinOnePercent|Pagmo\.StageTwoSmoke'
-heavy+='|cli\.report_smoke|cli\.suite_paper_resolves|cli\.suite_study_resolves)$'
+heavy+='|cli\.report_smoke|cli\.suite_paper_resolves|cli\.suite_study_resolves'
+# The lane-sharing suite (36 stage-2 runs, twice) did not finish in its 900 s under the sanitizers; the
+# lane pool itself runs here in LanePool.* and under ThreadSanitizer (scripts/run-tsan.sh).
+heavy+='|cli\.lane_sharing_same_results)$'
 ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE slow -E "$heavy"
