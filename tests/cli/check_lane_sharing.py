@@ -2,9 +2,9 @@
 """ctest cli.lane_sharing_same_results: `tunebench run` with lane sharing equals one run per thread.
 
 Runs SUITE twice: with lane sharing on 2 threads and 8 runs in flight, and with --no-lane-sharing on
-1 thread. Every run file must be equal in every field but the times (wall_seconds, the trace's
-elapsed_s, metrics named *seconds*) and runs_in_flight. The log must show that lanes were shared (more
-than one lane used per pack). Then a suite with a problem that computes outside the lane pool must run
+1 thread. Every run file must be equal in every field but the times and the scheduling
+(check_run_store.strip_timing: wall_seconds, the trace's elapsed_s, runs_in_flight). The log must
+show that lanes were shared (more than one lane used per pack). Then a suite with a problem that computes outside the lane pool must run
 with lane sharing off, and say so.
 
 usage: check_lane_sharing.py TUNEBENCH SUITE WORKDIR SMOKE_SUITE
@@ -16,6 +16,8 @@ import shutil
 import subprocess
 import sys
 
+from check_run_store import strip_timing  # the same fields are timing in both checks
+
 
 def run(cmd):
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -25,13 +27,7 @@ def run(cmd):
 
 
 def comparable(run_file):
-    j = json.loads(run_file.read_text())
-    for key in ("wall_seconds", "runs_in_flight"):
-        j.pop(key, None)
-    col = j["trace_columns"].index("elapsed_s")
-    j["trace"] = [row[:col] + row[col + 1:] for row in j["trace"]]
-    j["metrics"] = {k: v for k, v in j.get("metrics", {}).items() if "seconds" not in k}
-    return j
+    return strip_timing(json.loads(run_file.read_text()))
 
 
 def main():

@@ -203,4 +203,5 @@ def main():
     print(f"run store checks passed ({len(rows_a)} runs)")
 
 
-main()
+if __name__ == "__main__":  # check_lane_sharing.py imports strip_timing
+    main()
