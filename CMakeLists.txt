@@ -31,6 +31,19 @@ add_compile_options(-ffp-contract=off)
 option(TUNEBENCH_NATIVE "Compile for this machine's CPU (-march=native); OFF: portable x86-64 binaries" ON)
 if(TUNEBENCH_NATIVE)
   add_compile_options(-march=native)
+  # With AVX-512, GCC 12 warns "'__Y' is used uninitialized" / "may be used uninitialized" inside its
+  # own AVX-512 intrinsics (the _mm256_undefined_pd() placeholder of _mm512_extractf64x4_pd and the
+  # like, GCC bug 105593, fixed in GCC 13) wherever Eigen's or xsimd's AVX-512 code is inlined: false
+  # positives in system headers that -Werror turns into a failed build on such machines. The two
+  # warnings are switched off only for that compiler and ISA (builds without AVX-512 keep them).
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -march=native)
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }"
+                            TUNEBENCH_NATIVE_HAS_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(TUNEBENCH_NATIVE_HAS_AVX512 AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    add_compile_options(-Wno-uninitialized -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 option(TUNEBENCH_BUILD_TESTS "Build the GoogleTest unit tests and ctest smoke runs" ON)
