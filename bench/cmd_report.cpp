@@ -206,6 +206,22 @@ int run_report(const ReportArgs& args) {
       "ERT (COCO) = evaluations summed over all runs, each until its first feasible f <= t (from its trace) or "
       "until its end, divided by the number of successes; metrics: medians over the feasible runs of the value at "
       "each run's best point.\n\n";
+  {
+    // A run's wall time is its own cost only when it had a core to itself; under lane sharing (more runs in
+    // flight than threads) it includes the waits for the other runs' lanes.
+    std::map<int, std::size_t> in_flight;
+    for (const auto& r : store.runs) ++in_flight[r.runs_in_flight];
+    std::string counts;
+    for (const auto& [k, n] : in_flight) {
+      counts += (counts.empty() ? "" : ", ") + std::to_string(n) + " run" + (n == 1 ? "" : "s") + " at " +
+                (k > 0 ? std::to_string(k) : std::string("an unrecorded number"));
+    }
+    md += "Wall time: each run's own clock (runs the process computed at once, runs in flight: " + counts +
+          "). With more runs in flight than threads (lane sharing, docs/runner.md) a run's wall time includes "
+          "its waits for the other runs' SIMD lanes, so it is not that run's cost; compare solvers by evaluations "
+          "or evaluation equivalents, and take the campaign's cost from its manifest's started_at and "
+          "completed_at.\n\n";
+  }
   if (!baseline.empty()) {
     md += "Baseline: `" + baseline +
           "`. Wilcoxon rank-sum test of the final f of the feasible runs against the "

@@ -68,6 +68,7 @@ RunRow row_from_json(const nlohmann::json& j, const std::string& where) {
 
 /// The trace, the final point and the shadow-stopping records of a run file.
 void read_run_file(const nlohmann::json& run_file, RunRow& r) {
+  r.runs_in_flight = static_cast<int>(number_or(run_file, "runs_in_flight", 0.0));
   if (run_file.contains("trace") && run_file["trace"].is_array()) {
     // columns: evaluation, best_f, best_violation, elapsed_s, evaluation_equivalents (the last two absent
     // in run files written before they existed)

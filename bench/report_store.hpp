@@ -36,6 +36,9 @@ struct RunRow {
   double violation = 0.0;
   bool feasible = false;
   double evaluations = 0.0, evaluation_equivalents = 0.0, wall_seconds = 0.0;
+  /// Runs the process computed at once (run file's runs_in_flight; 0: not recorded). Above the
+  /// campaign's thread count the runs shared SIMD lanes, and wall_seconds includes the waits for the others.
+  int runs_in_flight = 0;
   std::vector<double> x;  ///< the final best point (empty: none)
   std::map<std::string, double> metrics;
   std::vector<TracePoint> trace;

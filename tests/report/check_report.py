@@ -12,6 +12,7 @@ output alone):
   (feasible, f_best <= target) and ERT = sum over runs of (first trace evaluation with feasible best f
   <= target, else all evaluations) / successes;
 - summary.md and summary.tex start their tables with the command;
+- summary.md's wall-time note gives the number of runs at each runs_in_flight of the run files;
 - a store without runs.jsonl (deleted) is reported as INCOMPLETE with the same counts;
 - `--baseline` spelled differently from the store's canonical spec (nlopt:algorithm=LN_COBYLA) finds it,
   and summary_baseline.csv has one row per other solver with feasible runs on each problem;
@@ -115,6 +116,14 @@ with open(os.path.join(out, "summary.md")) as f:
 n_tables = md.count("\n|---")
 check(md.count("Command: `" + command + "`") == n_tables + 1,
       f"summary.md: {n_tables} tables but the command appears {md.count(command)} times")
+# The wall-time note counts the run files' runs_in_flight (what each run's wall time shared).
+in_flight = {}
+for name in os.listdir(os.path.join(store, "runs")):
+    with open(os.path.join(store, "runs", name)) as f:
+        k = json.load(f)["runs_in_flight"]
+    in_flight[k] = in_flight.get(k, 0) + 1
+counts = ", ".join(f"{n} run{'' if n == 1 else 's'} at {k}" for k, n in sorted(in_flight.items()))
+check(f"(runs in flight: {counts})" in md, f"summary.md: no wall-time note with runs in flight {counts}")
 with open(os.path.join(out, "summary.tex")) as f:
     tex = f.read()
 check(tex.count("\\toprule") > 0 and tex.count("% " + command) == tex.count("\\begin{table}"),
