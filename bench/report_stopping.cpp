@@ -15,10 +15,11 @@ StopSummary summarize_stops(const std::vector<StopRun>& runs, double target, dou
   if (runs.empty()) throw std::invalid_argument("summarize_stops: no runs");
   StopSummary s;
   s.runs = runs.size();
-  std::vector<double> saved, penalty, relative, effort;
+  std::vector<double> saved, e_stops, penalty, relative, effort;
   for (const auto& r : runs) {
     const double e_stop = r.stop ? r.stop->evaluations : r.end_evaluations;
     if (r.stop) ++s.fired;
+    e_stops.push_back(e_stop);
     saved.push_back(r.end_evaluations > 0 ? 1.0 - e_stop / r.end_evaluations : 0.0);
     const bool end_ok = r.end_feasible && r.end_f.has_value();
     const bool stop_ok = stop_point_feasible(r) && r.end_f.has_value();
@@ -38,6 +39,7 @@ StopSummary summarize_stops(const std::vector<StopRun>& runs, double target, dou
   }
   s.saved_mean = mean(saved);
   s.saved_median = median(saved);
+  s.e_stop_median = median(e_stops);
   s.penalty_runs = penalty.size();
   const double nan = std::nan("");
   s.penalty_median = penalty.empty() ? nan : median(penalty);

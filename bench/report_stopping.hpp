@@ -39,6 +39,9 @@ struct StopSummary {
   std::size_t fired = 0;  ///< runs in which the criterion fired
   /// 1 - E_stop / E_budget per run (0 for a run in which it never fired): mean and median.
   double saved_mean = 0.0, saved_median = 0.0;
+  /// E_stop per run (E_budget for a run in which it never fired): median, the evaluations a run uses
+  /// when it stops by the criterion.
+  double e_stop_median = 0.0;
   /// Error penalty f(stop) - f(budget) over the runs whose end and stop point are both feasible
   /// (`penalty_runs` of them): median, mean and max; relative: (f(stop) - f(budget)) / |f(budget)|,
   /// median over those runs with f(budget) != 0 (NaN when none).

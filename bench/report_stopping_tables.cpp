@@ -71,7 +71,8 @@ std::string write_stopping_study(const Store& store, const PairOrder& pairs,
       "The population criteria replayed in shadow mode on every run that logged its generations "
       "(core/shadow_stopping.hpp): per criterion and threshold, what stopping the run there would have "
       "saved and cost. E_budget = the evaluations the run used, E_stop = those when the criterion fired "
-      "(E_budget when it never did). Saved = 1 - E_stop/E_budget (mean, median over the runs). Penalty = "
+      "(E_budget when it never did; stopping.csv's e_stop_median: its median over the runs). Saved = 1 - "
+      "E_stop/E_budget (mean, median over the runs). Penalty = "
       "f(stop) - f(budget) over the runs whose end and stop point are feasible (median, max); relative = "
       "penalty / |f(budget)| (median). Premature: fired, and the run later improved by more than delta |f(stop)| "
       "(delta = " +
@@ -106,7 +107,8 @@ std::string write_stopping_study(const Store& store, const PairOrder& pairs,
                 "wilson95_with_lower",
                 "wilson95_with_upper",
                 "effort_runs",
-                "additional_effort_mean"};
+                "additional_effort_mean",
+                "e_stop_median"};
   std::size_t n_tables = 0, problem_index = 0;
   for (const auto& [problem, solvers] : pairs) {
     ++problem_index;
@@ -158,7 +160,8 @@ std::string write_stopping_study(const Store& store, const PairOrder& pairs,
                               full(s.wilson_with.lower),
                               full(s.wilson_with.upper),
                               std::to_string(s.effort_runs),
-                              effort});
+                              effort,
+                              full(s.e_stop_median)});
           if (ti + 1 != ts.size()) continue;  // the Markdown and LaTeX tables: the hardest target
           const bool has_target = std::isfinite(ts[ti]);
           t.rows.push_back(

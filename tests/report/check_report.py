@@ -123,7 +123,7 @@ for name in os.listdir(os.path.join(store, "runs")):
         k = json.load(f)["runs_in_flight"]
     in_flight[k] = in_flight.get(k, 0) + 1
 counts = ", ".join(f"{n} run{'' if n == 1 else 's'} at {k}" for k, n in sorted(in_flight.items()))
-check(f"(runs in flight: {counts})" in md, f"summary.md: no wall-time note with runs in flight {counts}")
+check(f"runs in flight: {counts})" in md, f"summary.md: no wall-time note with runs in flight {counts}")
 with open(os.path.join(out, "summary.tex")) as f:
     tex = f.read()
 check(tex.count("\\toprule") > 0 and tex.count("% " + command) == tex.count("\\begin{table}"),

@@ -33,6 +33,8 @@ TEST(ReportStopping, HandComputedMeasures) {
   // Saved: 1 - 75/100, 1 - 80/100, 0, 1 - 10/100, 0 = 0.25, 0.2, 0, 0.9, 0: mean 0.27, median 0.2.
   EXPECT_NEAR(s.saved_mean, 0.27, 1e-15);
   EXPECT_NEAR(s.saved_median, 0.2, 1e-15);
+  // E_stop: 75, 80, 100, 10, 100: median 80.
+  EXPECT_EQ(s.e_stop_median, 80.0);
   // Penalty: 0.005, 0.005, 0, 0, 0: median 0, mean 0.002, max 0.005; relative 0.5, 0.25, 0, 0, 0: median 0.
   EXPECT_EQ(s.penalty_runs, 5u);
   EXPECT_NEAR(s.penalty_median, 0.0, 1e-15);
