@@ -39,6 +39,8 @@ foreach(script paper report)
   string(TOUPPER ${first} first)
   set(tunebench_script_constant k${first}${rest}PlotScript)  # kPaperPlotScript, kReportPlotScript
   file(READ ${PROJECT_SOURCE_DIR}/scripts/plot_${script}.py tunebench_script_text)
+  # An edit of the script re-runs CMake (else the program would keep the old text).
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot_${script}.py)
   configure_file(plot_script.hpp.in generated/bench/${script}_plot_script.hpp @ONLY)
 endforeach()
 # The run manifest records the version, the git revision (at build time: cmake/GitRevision.cmake runs

@@ -214,7 +214,7 @@ int run_report(const ReportArgs& args) {
     std::string counts;
     for (const auto& [k, n] : in_flight) {
       counts += (counts.empty() ? "" : ", ") + std::to_string(n) + " run" + (n == 1 ? "" : "s") + " at " +
-                (k > 0 ? std::to_string(k) : std::string("an unrecorded number"));
+                (k > 0 ? std::to_string(k) : std::string("a number not recorded (run files before runs_in_flight)"));
     }
     md += "Wall time: each run's own clock (runs the process computed at once, runs in flight: " + counts +
           "). With more runs in flight than threads (lane sharing, docs/runner.md) a run's wall time includes "

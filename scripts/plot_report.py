@@ -28,6 +28,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+# The same data give the same SVG bytes: fixed element ids, no creation date (regenerated reports do not
+# differ from committed ones by noise).
+matplotlib.rcParams["svg.hashsalt"] = "tunebench"
+
 LINES = ["-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (1, 2)), (0, (8, 2)), (0, (3, 1, 3, 3))]
 MARKERS = ["o", "s", "^", "D", "v", "x", "+", "*", "P", "h"]
 GREYS = ["0.0", "0.35", "0.55", "0.2", "0.45", "0.65", "0.1", "0.3"]
@@ -60,7 +64,7 @@ def num(text):
 def save(fig, stem):
     fig.tight_layout()
     fig.savefig(stem + ".png", dpi=150)
-    fig.savefig(stem + ".svg")
+    fig.savefig(stem + ".svg", metadata={"Date": None})
     plt.close(fig)
 
 
