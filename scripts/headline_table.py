@@ -30,7 +30,9 @@ def main():
     with open(manifest["suite_file"], "rb") as f:
         suite = tomllib.load(f)
     labels = {}
+    problem_labels = {}  # canonical spec -> the suite file's spelling
     for written, resolved in zip(suite["problems"], manifest["suite"]["problems"]):
+        problem_labels[resolved["spec"]] = written["spec"]
         for w, c in zip(written.get("solvers", suite.get("solvers", [])), resolved["solvers"]):
             labels[c] = w
     rows = list(csv.DictReader(open(os.path.join(report, "summary.csv"))))
@@ -49,7 +51,7 @@ def main():
     for r in rows:
         if r["problem"] != problem:
             problem = r["problem"]
-            out += ["", f"`{problem.split(':')[0]}` ({problem.count(',') + 1} options, see the report)", "",
+            out += ["", f"`{problem_labels.get(problem, problem.split(':')[0])}` ({problem.count(',') + 1} options, see the report)", "",
                     "| solver | feasible / runs | median f [IQR] | success at target | ERT [evals] | median eval. equiv. "
                     f"| evals to CV stop ({cv:g}), fired | vs baseline: p Holm, A |",
                     "|---|---|---|---|---|---|---|---|"]
