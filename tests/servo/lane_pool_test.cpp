@@ -112,32 +112,48 @@ TEST(LanePool, ConcurrentSimulationsEqualTheirOwnBitForBit) {
   EXPECT_EQ(counts.tasks, 0u);
 }
 
-TEST(LanePool, DerivativesAndRecordedSeriesAreWholeTasksWithTheirDirectResults) {
+// A derivative pass in the pool: the plain simulation in lanes, then (when it was refined) one Jet run at
+// its substep count as a whole task; else the whole pass as a task. Either way the direct result.
+TEST(LanePool, DerivativePassesAndRecordedSeriesGiveTheirDirectResults) {
   const tb::servo::PlantParams plant;
   const tb::servo::ControllerParams ctrl;
   const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ctrl.Ts);
-  const Gains g{45.56, 5858.2, 635.24};
-  tb::servo::GainDerivatives d_direct, d_pool;
-  const SimResult direct = tb::servo::simulate_with_derivatives(plant, ctrl, g, ref, {}, d_direct);
+  // Refined to 32 substeps (wide box), not refined (paper box), diverging, invalid (negative gain).
+  const std::vector<Gains> cases = {{45.56, 5858.2, 635.24}, {200, 5000, 150}, {2000, 5000, 150}, {-1, 5000, 150}};
   tb::servo::SimOptions rec;
   rec.record_series = true;
-  const SimResult series_direct = tb::servo::simulate(plant, ctrl, g, ref, rec);
-
   LanePool pool(1);
-  SimResult via_pool, series_pool;
+  for (const Gains& g : cases) {
+    for (const bool per_sample : {false, true}) {
+      const std::string what = "gains " + std::to_string(g.Kp_1s) + (per_sample ? ", per sample" : "");
+      tb::servo::GainDerivatives d_direct, d_pool;
+      const SimResult direct = tb::servo::simulate_with_derivatives(plant, ctrl, g, ref, {}, d_direct, per_sample);
+      SimResult via_pool;
+      {
+        const LanePool::Use use(&pool);
+        ASSERT_EQ(LanePool::current(), &pool);
+        via_pool = tb::servo::simulate_with_derivatives(plant, ctrl, g, ref, {}, d_pool, per_sample);
+      }
+      EXPECT_EQ(LanePool::current(), nullptr);
+      expect_same(via_pool, direct, what);
+      EXPECT_EQ(d_pool.rms_error_m, d_direct.rms_error_m) << what;
+      EXPECT_EQ(d_pool.max_error_m, d_direct.max_error_m) << what;
+      EXPECT_EQ(d_pool.rms_u_V, d_direct.rms_u_V) << what;
+      EXPECT_EQ(d_pool.max_abs_u_V, d_direct.max_abs_u_V) << what;
+      EXPECT_EQ(d_pool.e_m, d_direct.e_m) << what;
+    }
+  }
+  EXPECT_GT(tb::servo::simulate(plant, ctrl, cases[0], ref, {}).runs, 1) << "the first case must be refined";
+  const auto tasks_before = pool.counts().tasks;
+  const SimResult series_direct = tb::servo::simulate(plant, ctrl, cases[0], ref, rec);
+  SimResult series_pool;
   {
     const LanePool::Use use(&pool);
-    ASSERT_EQ(LanePool::current(), &pool);
-    via_pool = tb::servo::simulate_with_derivatives(plant, ctrl, g, ref, {}, d_pool);
-    series_pool = tb::servo::simulate(plant, ctrl, g, ref, rec);
+    series_pool = tb::servo::simulate(plant, ctrl, cases[0], ref, rec);
   }
-  EXPECT_EQ(LanePool::current(), nullptr);
-  expect_same(via_pool, direct, "derivatives");
-  EXPECT_EQ(d_pool.rms_error_m, d_direct.rms_error_m);
-  EXPECT_EQ(d_pool.max_error_m, d_direct.max_error_m);
   expect_same(series_pool, series_direct, "recorded");
   EXPECT_EQ(series_pool.series.e_m, series_direct.series.e_m);
-  EXPECT_EQ(pool.counts().tasks, 2u);
+  EXPECT_EQ(pool.counts().tasks, tasks_before + 1);  // a recorded series is one whole task
 }
 
 TEST(LanePool, AnExceptionOnAWorkerReachesTheCaller) {
