@@ -13,8 +13,8 @@
 //   different runs together. Every simulation's result is the one it gets alone, bit for bit, so the
 //   results are those of --no-lane-sharing; only the cores are better used. A run's wall_seconds then
 //   counts the time it waited for the others (each run file records its runs_in_flight). The serialised
-//   runs (Ipopt) are first in line in the pool: their sequential simulations would otherwise wait
-//   behind every pack, and their one-at-a-time chain would set the campaign's length.
+//   runs (Ipopt) compute on their own thread, outside the pool: their sequential simulations would
+//   otherwise wait behind every pack, and their one-at-a-time chain would set the campaign's length.
 // - A run that throws (a solver bug, never a budget or a diverged simulation: those are data) writes
 //   no file; the others go on, and the command ends with exit 1 naming it. --resume retries it.
 // - Ctrl-C: bench/interrupt removes the temporary files of the runs in flight and exits 130; a run
@@ -295,10 +295,10 @@ int run_run(const RunArgs& args_in) {
   }
   auto worker = [&] {
     for (std::size_t k = queue.next(pending.size()); k < pending.size(); k = queue.next(k)) {
-      // A serialised run (one at a time) is first in line in the pool: else its simulations, one at a
-      // time, would wait behind the packs of all the other runs in flight, and the chain of serialised
-      // runs, each slowed that way, would become the campaign's critical path.
-      const servo::LanePool::Use use(lanes ? &*lanes : nullptr, serialised[k]);
+      // A serialised run (one at a time) computes on its own thread, outside the pool: in the pool its
+      // simulations, one at a time, would wait behind the packs of all the other runs in flight, and the
+      // chain of serialised runs, each slowed that way, would become the campaign's critical path.
+      const servo::LanePool::Use use(lanes && !serialised[k] ? &*lanes : nullptr);
       const SuiteRun& run = *pending[k];
       const SuiteProblem& problem = suite.problems[run.problem];
       try {

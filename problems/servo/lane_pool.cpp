@@ -18,7 +18,6 @@ namespace {
 
 constexpr int W = kPackWidth;
 thread_local LanePool* tl_current = nullptr;
-thread_local bool tl_first_in_line = false;
 
 }  // namespace
 
@@ -35,8 +34,7 @@ struct LanePool::Request {
   std::vector<SimResult> out, prev;
   std::vector<detail::LoopStats> stats;
   std::vector<detail::Capture> captures;
-  std::size_t remaining = 0;   // jobs not yet finished (the request is done at 0)
-  bool first_in_line = false;  // its jobs go before every other request's
+  std::size_t remaining = 0;  // jobs not yet finished (the request is done at 0)
   std::exception_ptr error;
   std::condition_variable done_cv;
 };
@@ -104,23 +102,12 @@ LanePool::~LanePool() {
 
 LanePool* LanePool::current() { return tl_current; }
 
-LanePool::Use::Use(LanePool* pool, bool first_in_line) : previous_(tl_current), previous_first_(tl_first_in_line) {
-  tl_current = pool;
-  tl_first_in_line = first_in_line;
-}
-LanePool::Use::~Use() {
-  tl_current = previous_;
-  tl_first_in_line = previous_first_;
-}
+LanePool::Use::Use(LanePool* pool) : previous_(tl_current) { tl_current = pool; }
+LanePool::Use::~Use() { tl_current = previous_; }
 
 LanePool::Counts LanePool::counts() const {
   const std::lock_guard lock(mutex_);
   return counts_;
-}
-
-std::size_t LanePool::queued() const {
-  const std::lock_guard lock(mutex_);
-  return queue_.size();
 }
 
 std::vector<SimResult> LanePool::simulate(const PlantParams& plant, const ControllerParams& controller,
@@ -141,7 +128,6 @@ std::vector<SimResult> LanePool::simulate(const PlantParams& plant, const Contro
   req.ref = &reference;
   req.options = &options;
   req.gains = gains;
-  req.first_in_line = tl_first_in_line;
   const std::size_t n = gains.size();
   req.out.resize(n);
   req.prev.resize(n);
@@ -174,7 +160,6 @@ std::vector<SimResult> LanePool::simulate(const PlantParams& plant, const Contro
 
 void LanePool::run(const std::function<void()>& fn) {
   Request req;
-  req.first_in_line = tl_first_in_line;
   {
     std::unique_lock lock(mutex_);
     req.remaining = 1;
@@ -207,18 +192,6 @@ std::vector<LanePool::Job> LanePool::next_pack() {
     for (std::size_t k = first; k < queue_.size() && count < W; ++k) count += same_group(queue_[k], queue_[first]);
     return count;
   };
-  // A first-in-line request's job (one at a time: its thread waits for it) goes first, with its group.
-  for (std::size_t k = 0; k < queue_.size(); ++k) {
-    if (!queue_[k].req->first_in_line) continue;
-    if (queue_[k].task) {
-      pack.push_back(queue_[k]);
-      queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(k));
-      if (k == 0) passed_over_ = 0;
-      return pack;
-    }
-    take(k);
-    return pack;
-  }
   const Job& oldest = queue_.front();
   if (oldest.task) {
     pack.push_back(oldest);

@@ -24,12 +24,9 @@
 // - Which pack next: the oldest job's group when it fills a pack; else the oldest group that fills
 //   one, but the oldest job is passed over at most kMaxPassOver times in a row (no run waits
 //   without bound); else the oldest job's group as it is. A worker is never idle while work waits.
-// - Work that does not pack (the Jet runs of derivative passes, runs that record their series) goes to
-//   the workers as a whole task, in the same queue, so that it also stays within the workers' cores.
-// - First in line: the requests of a thread that asked for it (Use's second argument; the runner's
-//   serialised runs, such as Ipopt's, which run one at a time) go before every other job: their task,
-//   or their job's group as a pack (filled with the same group's other jobs). A chain of one-at-a-time
-//   runs then does not wait behind the packs of all the others, and its simulations still share lanes.
+// - Work that does not pack (the derivative passes of the gradient solvers, runs that record their
+//   series) goes to the workers as a whole task, in the same queue, so that it also stays within the
+//   workers' cores.
 
 #include <condition_variable>
 #include <cstdint>
@@ -71,25 +68,21 @@ class LanePool {
     std::uint64_t packs = 0, lanes_used = 0, pack_substeps = 0, lane_substeps = 0, tasks = 0;
   };
   Counts counts() const;
-  /// Jobs waiting for a worker (packs not yet formed, whole tasks not yet started).
-  std::size_t queued() const;
 
   /// The pool that serves this thread's simulations (set by Use), or nullptr: simulate() and its
   /// relatives then compute on the calling thread. Never set on the pool's own workers.
   static LanePool* current();
 
-  /// Routes the calling thread's simulations to `pool` for its lifetime (nullptr: directly);
-  /// first_in_line: they go before every other request's (see the choices above).
+  /// Routes the calling thread's simulations to `pool` for its lifetime (nullptr: directly).
   class Use {
    public:
-    explicit Use(LanePool* pool, bool first_in_line = false);
+    explicit Use(LanePool* pool);
     ~Use();
     Use(const Use&) = delete;
     Use& operator=(const Use&) = delete;
 
    private:
     LanePool* previous_;
-    bool previous_first_;
   };
 
   /// A job may be passed over for fuller packs this many times in a row.

@@ -8,9 +8,7 @@
 //   - an exception thrown on a worker reaches the caller; a thread without the pool simulates directly.
 #include "problems/servo/lane_pool.hpp"
 
-#include <atomic>
 #include <cmath>
-#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -156,55 +154,6 @@ TEST(LanePool, DerivativePassesAndRecordedSeriesGiveTheirDirectResults) {
   expect_same(series_pool, series_direct, "recorded");
   EXPECT_EQ(series_pool.series.e_m, series_direct.series.e_m);
   EXPECT_EQ(pool.counts().tasks, tasks_before + 1);  // a recorded series is one whole task
-}
-
-// With one worker held by a task, a request queued first and a first-in-line request queued after it
-// (different plants: different groups; gain sets that need no refinement, one job each): the
-// first-in-line one is computed first, and both get their direct results.
-TEST(LanePool, AFirstInLineRequestGoesBeforeOlderOnes) {
-  const tb::servo::ControllerParams ctrl;
-  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ctrl.Ts);
-  tb::servo::PlantParams heavy;
-  heavy.M *= 1.3;
-  const Gains g{200, 5000, 150};
-  const SimResult direct_a = tb::servo::simulate({}, ctrl, g, ref, {});
-  const SimResult direct_b = tb::servo::simulate(heavy, ctrl, g, ref, {});
-  ASSERT_EQ(direct_a.runs, 1);
-  ASSERT_EQ(direct_b.runs, 1);
-
-  LanePool pool(1);
-  std::atomic<bool> held{false}, release{false};
-  std::thread holder([&] {
-    pool.run([&] {
-      held = true;
-      while (!release) std::this_thread::yield();
-    });
-  });
-  while (!held) std::this_thread::yield();
-  std::mutex order_mutex;
-  std::vector<char> order;
-  SimResult got_a, got_b;
-  std::thread a([&] {
-    const LanePool::Use use(&pool);
-    got_a = tb::servo::simulate({}, ctrl, g, ref, {});
-    const std::lock_guard lock(order_mutex);
-    order.push_back('a');
-  });
-  while (pool.queued() < 1) std::this_thread::yield();
-  std::thread b([&] {
-    const LanePool::Use use(&pool, true);
-    got_b = tb::servo::simulate(heavy, ctrl, g, ref, {});
-    const std::lock_guard lock(order_mutex);
-    order.push_back('b');
-  });
-  while (pool.queued() < 2) std::this_thread::yield();
-  release = true;
-  holder.join();
-  a.join();
-  b.join();
-  EXPECT_EQ(order, (std::vector<char>{'b', 'a'}));
-  expect_same(got_a, direct_a, "older request");
-  expect_same(got_b, direct_b, "first-in-line request");
 }
 
 TEST(LanePool, AnExceptionOnAWorkerReachesTheCaller) {
