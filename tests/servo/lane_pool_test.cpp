@@ -112,8 +112,8 @@ TEST(LanePool, ConcurrentSimulationsEqualTheirOwnBitForBit) {
   EXPECT_EQ(counts.tasks, 0u);
 }
 
-// A derivative pass in the pool: the plain simulation in lanes, then (when it was refined) one Jet run at
-// its substep count as a whole task; else the whole pass as a task. Either way the direct result.
+// A derivative pass in the pool (a whole task on a worker) gives its direct result, whether the run was
+// refined or not, diverged or had invalid gains, with per-sample derivatives or without.
 TEST(LanePool, DerivativePassesAndRecordedSeriesGiveTheirDirectResults) {
   const tb::servo::PlantParams plant;
   const tb::servo::ControllerParams ctrl;
