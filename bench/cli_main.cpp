@@ -136,7 +136,7 @@ int tb::cli_main(int argc, char** argv) {
   run->add_option("--threads", run_threads_text, "cores used (threads that simulate), 1 <= N <= 1024")
       ->capture_default_str();
   run->add_option("--runs-in-flight", in_flight_text,
-                  "runs at once, sharing the threads' SIMD lanes; 0: 4 x lanes x threads, at most 4096")
+                  "runs at once, sharing the threads' SIMD lanes; 0: 10 x lanes x threads, at most 4096")
       ->capture_default_str();
   run->add_flag("!--no-lane-sharing", run_args.lane_sharing,
                 "one run per thread, each simulating on its own (no lanes shared across runs)");

@@ -8,7 +8,7 @@
 //   identifies it), so the results do not depend on the thread count; the problem models are built
 //   once and shared read-only. Ipopt's MUMPS is serialised by the adapter's own mutex; the runs of
 //   such a solver (Capabilities::serialised) are started one at a time, the others go ahead of them.
-// - Lane sharing (default): the runs in flight (--runs-in-flight, default 4 x SIMD lanes x --threads)
+// - Lane sharing (default): the runs in flight (--runs-in-flight, default 10 x SIMD lanes x --threads)
 //   hand their simulations to one servo::LanePool of --threads workers, which packs lanes from
 //   different runs together. Every simulation's result is the one it gets alone, bit for bit, so the
 //   results are those of --no-lane-sharing; only the cores are better used. A run's wall_seconds then

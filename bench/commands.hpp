@@ -127,8 +127,9 @@ int run_run(const RunArgs& args);
 
 /// Largest --threads (far above any machine this runs on; a typo is likelier).
 inline constexpr int kMaxRunThreads = 1024;
-/// Default runs in flight per SIMD lane and thread under lane sharing (docs/runner.md, "Lane sharing").
-inline constexpr int kRunsInFlightPerLane = 4;
+/// Default runs in flight per SIMD lane and thread under lane sharing (docs/runner.md, "Lane sharing":
+/// 10 filled 3.90 lanes of 8 per pack against 2.69 with 4, and took 339 s against 387 s).
+inline constexpr int kRunsInFlightPerLane = 10;
 /// Largest --runs-in-flight (each is a thread that mostly waits).
 inline constexpr int kMaxRunsInFlight = 4096;
 
