@@ -112,7 +112,7 @@ TEST(LanePool, ConcurrentSimulationsEqualTheirOwnBitForBit) {
   EXPECT_EQ(counts.tasks, 0u);
 }
 
-// A derivative pass in the pool (a whole task on a worker) gives its direct result, whether the run was
+// A derivative pass in the pool is one whole task on a worker and gives its direct result, whether the run was
 // refined or not, diverged or had invalid gains, with per-sample derivatives or without.
 TEST(LanePool, DerivativePassesAndRecordedSeriesGiveTheirDirectResults) {
   const tb::servo::PlantParams plant;
@@ -145,6 +145,8 @@ TEST(LanePool, DerivativePassesAndRecordedSeriesGiveTheirDirectResults) {
   }
   EXPECT_GT(tb::servo::simulate(plant, ctrl, cases[0], ref, {}).runs, 1) << "the first case must be refined";
   const auto tasks_before = pool.counts().tasks;
+  EXPECT_EQ(tasks_before, 2 * cases.size());  // every derivative pass is one whole task
+  EXPECT_EQ(pool.counts().packs, 0u);
   const SimResult series_direct = tb::servo::simulate(plant, ctrl, cases[0], ref, rec);
   SimResult series_pool;
   {
