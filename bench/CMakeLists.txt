@@ -13,6 +13,7 @@ add_library(tunebench_cli
   interrupt.cpp
   cli_main.cpp
   registration.cpp
+  report_cost.cpp
   report_ioh.cpp
   report_plot_data.cpp
   report_rank_test.cpp
@@ -22,6 +23,7 @@ add_library(tunebench_cli
   report_store.cpp
   paper_report.cpp
   result_json.cpp
+  run_sitting.cpp
   run_store.cpp
   solver_groups.cpp
   stage1_source.cpp

@@ -143,6 +143,10 @@ int tb::cli_main(int argc, char** argv) {
   run->add_flag("--resume", run_args.resume, "complete the campaign in --out: skip the runs already there");
   run->add_option("--shard", shard_text, "I/N: only the runs with index % N == I (cluster job arrays)");
   run->add_flag("--dry-run", run_args.dry_run, "list the runs and an estimated cost; run and write nothing");
+  std::string start_for_text;
+  run->add_option("--start-for", start_for_text,
+                  "DURATION (e.g. 5400, 90min, 1.5h): start runs only this long, then let the runs in flight "
+                  "finish and end normally (the rest is left for --resume; nothing computed is lost)");
 
   ReportArgs report_args;
   auto* report = app.add_subcommand("report", "Statistics, success rates and ERT of a run store (docs/report.md)");
@@ -219,6 +223,8 @@ int tb::cli_main(int argc, char** argv) {
         run_args.shard_index = static_cast<std::size_t>(i);
         run_args.shard_count = static_cast<std::size_t>(n);
       }
+      if (!start_for_text.empty())
+        run_args.start_for_seconds = tb::parse_duration_seconds(start_for_text, "run: --start-for");
       run_args.command_line = "tunebench";
       for (int i = 1; i < argc; ++i) run_args.command_line += std::string(" ") + argv[i];
       status = run_run(run_args);

@@ -14,6 +14,7 @@
 #include "bench/commands.hpp"
 #include "bench/registration.hpp"
 #include "bench/child_process.hpp"
+#include "bench/report_cost.hpp"
 #include "bench/report_ioh.hpp"
 #include "bench/report_rank_test.hpp"
 #include "bench/report_sections.hpp"
@@ -219,8 +220,7 @@ int run_report(const ReportArgs& args) {
     md += "Wall time: each run's own clock (runs the process computed at once, runs in flight: " + counts +
           "). With more runs in flight than threads (lane sharing, docs/runner.md) a run's wall time includes "
           "its waits for the other runs' SIMD lanes, so it is not that run's cost; compare solvers by evaluations "
-          "or evaluation equivalents, and take the campaign's cost from its manifest's started_at and "
-          "completed_at.\n\n";
+          "or evaluation equivalents, and take the campaign's cost from its sittings (Campaign cost, below).\n\n";
   }
   if (!baseline.empty()) {
     md += "Baseline: `" + baseline +
@@ -231,6 +231,7 @@ int run_report(const ReportArgs& args) {
           " comparisons of this report; A: "
           "Vargha-Delaney A = P(f_solver > f_baseline) + P(=) / 2 (below 0.5: the solver tends to lower f).\n\n";
   }
+  md += report::campaign_cost_markdown(store.sittings, store.runs.size(), command);
   std::string tex = "% tunebench report: " + args.command_line + "\n% needs \\usepackage{booktabs}\n";
 
   Table csv_main;

@@ -18,7 +18,11 @@
 // - A run that throws (a solver bug, never a budget or a diverged simulation: those are data) writes
 //   no file; the others go on, and the command ends with exit 1 naming it. --resume retries it.
 // - Ctrl-C: bench/interrupt removes the temporary files of the runs in flight and exits 130; a run
-//   file exists only complete, so --resume continues from exactly the finished runs.
+//   file exists only complete, so --resume continues from exactly the finished runs. The runs in flight
+//   lose their progress; --start-for ends a sitting without that loss: after that long no run starts, the
+//   runs in flight finish, and the process ends normally (for job time limits and planned stops).
+// - Sittings (bench/run_sitting.hpp): each process that computes runs keeps DIR/sittings/<...>.json
+//   with its times, CPU time and counts, so the cost of a campaign resumed over several sittings adds up.
 // - MPI (bench/distributed.hpp): under mpirun the ranks are the shards; rank 0 creates the store and,
 //   after every rank has finished (an allreduce of the exit statuses), assembles the tables.
 // - Progress: a bar with the ETA (elapsed / finished x remaining, over this invocation's runs) when
@@ -38,6 +42,7 @@
 
 #include "bench/commands.hpp"
 #include "bench/distributed.hpp"
+#include "bench/run_sitting.hpp"
 #include "bench/registration.hpp"
 #include "bench/result_json.hpp"
 #include "bench/run_queue.hpp"
@@ -293,8 +298,21 @@ int run_run(const RunArgs& args_in) {
     std::fprintf(stderr, "run: lane sharing: %d runs in flight, %d simulation thread%s of %d SIMD lanes\n", in_flight,
                  args.threads, args.threads == 1 ? "" : "s", servo::simulate_batch_width());
   }
+  std::optional<SittingRecord> sitting;
+  if (!pending.empty()) {
+    sitting.emplace(out, args.command_line, args.threads, in_flight,
+                    std::to_string(args.shard_index) + "/" + std::to_string(args.shard_count), pending.size());
+  }
+  // --start-for: no run starts after this instant; the ones in flight finish.
+  const bool start_limited = args.start_for_seconds > 0.0;
+  const auto start_until =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(args.start_for_seconds));
+  std::atomic<std::size_t> started{0};
   auto worker = [&] {
     for (std::size_t k = queue.next(pending.size()); k < pending.size(); k = queue.next(k)) {
+      if (start_limited && std::chrono::steady_clock::now() >= start_until) break;  // run k is left for later
+      ++started;
       // A serialised run (one at a time) computes on its own thread, outside the pool: in the pool its
       // simulations, one at a time, would wait behind the packs of all the other runs in flight, and the
       // chain of serialised runs, each slowed that way, would become the campaign's critical path.
@@ -307,6 +325,7 @@ int run_run(const RunArgs& args_in) {
         save_json(run_json(suite, run, r, in_flight), run_file_path(out, run).string());
         if (r.status != Status::failure) ++usable;
         progress.finished(run, suite, &r, "");
+        sitting->run_finished(true);
       } catch (const std::exception& e) {
         const std::string what = "run " + std::to_string(run.index) + " (" + run.id + ", " + problem.label + " | " +
                                  suite.solvers[run.solver].label + " rep " + std::to_string(run.repetition) +
@@ -316,6 +335,7 @@ int run_run(const RunArgs& args_in) {
           errors.push_back(what);
         }
         progress.finished(run, suite, nullptr, e.what());
+        sitting->run_finished(false);
       }
     }
   };
@@ -325,6 +345,12 @@ int run_run(const RunArgs& args_in) {
     for (int t = 0; t < n; ++t) pool.emplace_back(worker);
   }
   progress.end();
+  const std::size_t not_started = pending.size() - started;
+  if (sitting) sitting->end(not_started);
+  if (not_started > 0) {
+    std::fprintf(stderr, "run: --start-for %g s elapsed: %zu run%s not started, left for `--resume`\n",
+                 args.start_for_seconds, not_started, not_started == 1 ? "" : "s");
+  }
   if (lanes) {
     const servo::LanePool::Counts c = lanes->counts();
     auto ratio = [](std::uint64_t a, std::uint64_t b) {
@@ -344,7 +370,7 @@ int run_run(const RunArgs& args_in) {
                  errors.size());
   }
   // Exit 3 when this process ran something and none of it gave a usable point.
-  const int local = !errors.empty() ? 1 : (!pending.empty() && usable == 0 ? 3 : 0);
+  const int local = !errors.empty() ? 1 : (started > 0 && usable == 0 ? 3 : 0);
   // Every rank has finished its runs once this returns (a barrier); 1 anywhere wins over 3.
   const int worst = max_over_ranks(dist, local == 1 ? 2 : local == 3 ? 1 : 0);
   if (!root) return local;
@@ -357,8 +383,8 @@ int run_run(const RunArgs& args_in) {
                 out.c_str());
   } else {
     std::printf(
-        "run: %zu of %zu runs complete (the other shards' runs are missing); the tables are assembled when "
-        "all are (run the last shard, or `tunebench run SUITE --resume`)\n",
+        "run: %zu of %zu runs complete (the missing ones: other shards' runs, or runs not started); the tables "
+        "are assembled when all are (run the last shard, or `tunebench run SUITE --resume`)\n",
         all_complete, suite.runs.size());
   }
   return local;

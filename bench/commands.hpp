@@ -120,8 +120,10 @@ struct RunArgs {
   bool resume = false;          ///< continue the campaign in --out (skips the runs already complete)
   std::size_t shard_index = 0;  ///< --shard I/N: run only the runs with index % N == I
   std::size_t shard_count = 1;
-  bool dry_run = false;      ///< list the runs and an estimated cost; write nothing
-  std::string command_line;  ///< recorded in the manifest
+  bool dry_run = false;  ///< list the runs and an estimated cost; write nothing
+  double start_for_seconds =
+      0.0;                   ///< --start-for [s]: start runs only this long, then let those in flight end; 0: no limit
+  std::string command_line;  ///< recorded in the manifest and the sitting record
 };
 int run_run(const RunArgs& args);
 

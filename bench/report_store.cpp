@@ -106,6 +106,49 @@ void read_run_file(const nlohmann::json& run_file, RunRow& r) {
   }
 }
 
+/// DIR/sittings/*.json. A file that is not a sitting record is an error naming it.
+std::vector<SittingRow> load_sittings(const fs::path& root) {
+  std::vector<SittingRow> out;
+  std::error_code ec;
+  if (!fs::is_directory(root / "sittings", ec)) return out;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(root / "sittings")) {
+    const auto name = e.path().filename().string();
+    if (e.is_regular_file() && e.path().extension() == ".json" && name[0] != '.') files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    const std::string where = quote_input(f.string());
+    const auto j = parse_json(read_file_text(f), where);
+    for (const char* key : {"started_unix_s", "updated_unix_s", "wall_seconds", "cpu_seconds", "runs_finished"}) {
+      if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
+        throw InputError("report: " + where + " is not a sitting record: no number '" + key + "'");
+      }
+    }
+    SittingRow r;
+    r.file = f.filename().string();
+    r.started_at = string_or(j, "started_at");
+    r.updated_at = string_or(j, "updated_at");
+    r.build_revision = string_or(j, "build_revision");
+    r.ended = j.contains("ended_at") && j["ended_at"].is_string();
+    r.started_unix_s = j["started_unix_s"].get<double>();
+    r.updated_unix_s = j["updated_unix_s"].get<double>();
+    r.wall_seconds = j["wall_seconds"].get<double>();
+    r.cpu_seconds = j["cpu_seconds"].get<double>();
+    r.runs_finished = j["runs_finished"].get<double>();
+    r.threads = static_cast<int>(number_or(j, "threads", 0.0));
+    if (j.contains("machine") && j["machine"].is_object()) {
+      r.cpu = string_or(j["machine"], "cpu");
+      r.hardware_threads = static_cast<int>(number_or(j["machine"], "hardware_threads", 0.0));
+    }
+    out.push_back(std::move(r));
+  }
+  // In start order (file names have whole seconds; two sittings may start within one).
+  std::stable_sort(out.begin(), out.end(),
+                   [](const SittingRow& a, const SittingRow& b) { return a.started_unix_s < b.started_unix_s; });
+  return out;
+}
+
 }  // namespace
 
 Store load_store(const std::string& dir) {
@@ -158,6 +201,7 @@ Store load_store(const std::string& dir) {
     }
   }
   if (s.runs.empty()) throw InputError("report: the run store " + quote_input(dir) + " holds no runs yet");
+  s.sittings = load_sittings(root);
   return s;
 }
 

@@ -49,10 +49,21 @@ struct RunRow {
   std::vector<ShadowRecord> shadow;  ///< empty: not a population solver (no generation log)
 };
 
+/// One sitting of the campaign (DIR/sittings/*.json, bench/run_sitting.hpp).
+struct SittingRow {
+  std::string file, started_at, updated_at, build_revision, cpu;
+  bool ended = false;  ///< ended normally (else interrupted or still running: counted to its last finished run)
+  double started_unix_s = 0.0, updated_unix_s = 0.0;
+  double wall_seconds = 0.0, cpu_seconds = 0.0;
+  double runs_finished = 0.0;
+  int threads = 0, hardware_threads = 0;
+};
+
 struct Store {
   nlohmann::json manifest;
   std::vector<RunRow> runs;
-  bool complete = false;  ///< rows from runs.jsonl (the campaign finished)
+  std::vector<SittingRow> sittings;  ///< in order of start time; empty: none recorded
+  bool complete = false;             ///< rows from runs.jsonl (the campaign finished)
   std::size_t expected_runs = 0;
 };
 

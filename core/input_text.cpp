@@ -3,7 +3,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <system_error>
+#include <utility>
 
 #include "core/options.hpp"
 
@@ -115,6 +117,24 @@ std::uint64_t parse_uint64_or_throw(std::string_view text, std::string_view what
 
 std::int64_t parse_int64_or_throw(std::string_view text, std::string_view what) {
   return parse_or_throw<std::int64_t>(text, what, "an integer", "[-9223372036854775808, 9223372036854775807]");
+}
+
+double parse_duration_seconds(std::string_view text, std::string_view what) {
+  const std::string bad = std::string(what) + " = " + quote_input(text) +
+                          " is not a duration; allowed: a number > 0 of seconds, or followed by s, min or h "
+                          "(e.g. 5400, 90min, 1.5h)";
+  std::string_view number = text;
+  double unit_s = 1.0;
+  for (const auto& [suffix, seconds] : {std::pair<std::string_view, double>{"min", 60.0}, {"h", 3600.0}, {"s", 1.0}}) {
+    if (number.size() > suffix.size() && number.substr(number.size() - suffix.size()) == suffix) {
+      number.remove_suffix(suffix.size());
+      unit_s = seconds;
+      break;
+    }
+  }
+  double v = 0.0;
+  if (parse_number(number, v) != NumberParse::ok || !std::isfinite(v) || !(v > 0.0)) throw InputError(bad);
+  return v * unit_s;
 }
 
 }  // namespace tb

@@ -38,5 +38,8 @@ double parse_finite_or_throw(std::string_view text, std::string_view what);
 /// An unsigned 64-bit integer in [0, 2^64): "-1", "1.5" and "18446744073709551616" are errors.
 std::uint64_t parse_uint64_or_throw(std::string_view text, std::string_view what);
 std::int64_t parse_int64_or_throw(std::string_view text, std::string_view what);
+/// A duration [s] > 0: a number of seconds, or a number followed by one of the units s, min, h
+/// ("5400", "90min", "1.5h"). InputError naming `what` otherwise.
+double parse_duration_seconds(std::string_view text, std::string_view what);
 
 }  // namespace tb

@@ -16,6 +16,9 @@ against definitions recomputed here, never against numbers the program prints:
 - --threads 1 and --threads 2 give the same runs.csv apart from the wall-time column, and so do two
   shards (--shard 0/2, 1/2) into one folder;
 - --dry-run lists every run and writes nothing;
+- every sitting that computed runs left a record in DIR/sittings, whose runs_finished add up to the run
+  files written; --start-for with a duration already over starts no run, ends normally (exit 0) and
+  leaves every run to --resume, which then completes the same store as a single sitting;
 - with MPIEXEC (a build with TUNEBENCH_WITH_MPI): `MPIEXEC -np 2 tunebench run` gives the same
   runs.csv as one process, apart from the wall-time column.
 Exits 1 with every problem found.
@@ -179,6 +182,37 @@ def main():
     check(not os.path.exists(os.path.join(c, "runs.csv")), "runs.csv written before every shard was done")
     run(exe, "run", suite_path, "--out", c, "--shard", "0/2")
     check(without_timing(check_store(c, suite)) == without_timing(rows_a), "two shards differ from one process")
+
+    # Sittings: store a was written by the first run (every run) and the resume (one run); the refused
+    # commands and a resume with nothing to do leave no record.
+    def sittings(store):
+        folder = os.path.join(store, "sittings")
+        if not os.path.isdir(folder):
+            return []
+        return sorted((json.load(open(os.path.join(folder, f))) for f in os.listdir(folder)), key=lambda x: x["started_unix_s"])
+
+    run(exe, "run", suite_path, "--out", a, "--resume")
+    sa = sittings(a)
+    check([x["runs_finished"] for x in sa] == [len(rows_a), 1], f"{a}: sittings' runs_finished {[x['runs_finished'] for x in sa]}, expected [{len(rows_a)}, 1]")
+    for x in sa:
+        check(x["ended_at"] is not None and x["runs_failed"] == 0 and x["runs_not_started"] == 0,
+              f"{a}: sitting {x['started_at']} did not end normally with every run done: {x}")
+        check(0 <= x["cpu_seconds"] and x["updated_unix_s"] >= x["started_unix_s"], f"{a}: sitting times {x}")
+        check(x["build_revision"] == json.load(open(os.path.join(a, "manifest.json")))["build"]["git_revision"],
+              f"{a}: sitting build {x['build_revision']}")
+    e = os.path.join(work, "start_for")
+    p = run(exe, "run", suite_path, "--out", e, "--threads", "2", "--start-for", "1e-9s")
+    check(f"{len(rows_a)} runs not started" in p.stderr, f"--start-for 1e-9s: stderr does not say so:\n{p.stderr}")
+    check(os.listdir(os.path.join(e, "runs")) == [] and not os.path.exists(os.path.join(e, "runs.csv")),
+          "--start-for 1e-9s started runs or wrote the tables")
+    se = sittings(e)
+    check(len(se) == 1 and se[0]["runs_finished"] == 0 and se[0]["runs_not_started"] == len(rows_a)
+          and se[0]["ended_at"] is not None, f"--start-for 1e-9s: sitting record {se}")
+    run(exe, "run", suite_path, "--out", e, "--resume", "--threads", "2")
+    check(without_timing(check_store(e, suite)) == without_timing(rows_a), "the store completed after --start-for differs")
+    check([x["runs_finished"] for x in sittings(e)] == [0, len(rows_a)], f"{e}: sittings {sittings(e)}")
+    p = run(exe, "run", suite_path, "--out", e, "--resume", "--start-for", "1 week", expect=2)
+    check("--start-for = '1 week' is not a duration" in p.stderr, f"--start-for '1 week': {p.stderr}")
 
     d = os.path.join(work, "dry")
     p = run(exe, "run", suite_path, "--out", d, "--dry-run")

@@ -48,6 +48,23 @@ TEST(ParseNumber, UnsignedSeedsCoverExactly0To2Pow64Minus1) {
   EXPECT_EQ(parse_number("-2147483648", i), NumberParse::ok);
 }
 
+TEST(ParseDuration, SecondsMinutesHours) {
+  EXPECT_DOUBLE_EQ(tb::parse_duration_seconds("5400", "--start-for"), 5400.0);
+  EXPECT_DOUBLE_EQ(tb::parse_duration_seconds("90min", "--start-for"), 5400.0);
+  EXPECT_DOUBLE_EQ(tb::parse_duration_seconds("1.5h", "--start-for"), 5400.0);
+  EXPECT_DOUBLE_EQ(tb::parse_duration_seconds("30s", "--start-for"), 30.0);
+  for (const char* bad : {"", "h", "0", "-5min", "1.5d", "inf", "nan", "2 hours", "1e400s"}) {
+    EXPECT_THROW(tb::parse_duration_seconds(bad, "--start-for"), tb::InputError) << bad;
+  }
+  try {
+    (void)tb::parse_duration_seconds("3days", "run: --start-for");
+    FAIL() << "no error";
+  } catch (const tb::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run: --start-for = '3days' is not a duration"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(QuoteInput, ShortInputIsQuotedAsIs) {
   EXPECT_EQ(tb::quote_input("abc"), "'abc'");
   EXPECT_EQ(tb::quote_input("Müller"), "'Müller'");

@@ -1,4 +1,4 @@
-add_executable(report_tests report_stats_test.cpp report_rank_test_test.cpp report_stopping_test.cpp)
+add_executable(report_tests report_stats_test.cpp report_rank_test_test.cpp report_stopping_test.cpp report_cost_test.cpp)
 target_link_libraries(report_tests PRIVATE tunebench_cli GTest::gtest_main)
 gtest_discover_tests(report_tests PROPERTIES LABELS unit)
 

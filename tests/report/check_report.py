@@ -13,6 +13,7 @@ output alone):
   <= target, else all evaluations) / successes;
 - summary.md and summary.tex start their tables with the command;
 - summary.md's wall-time note gives the number of runs at each runs_in_flight of the run files;
+- summary.md's campaign cost counts the store's sitting record: its run files and wall hours;
 - a store without runs.jsonl (deleted) is reported as INCOMPLETE with the same counts;
 - `--baseline` spelled differently from the store's canonical spec (nlopt:algorithm=LN_COBYLA) finds it,
   and summary_baseline.csv has one row per other solver with feasible runs on each problem;
@@ -124,6 +125,15 @@ for name in os.listdir(os.path.join(store, "runs")):
     in_flight[k] = in_flight.get(k, 0) + 1
 counts = ", ".join(f"{n} run{'' if n == 1 else 's'} at {k}" for k, n in sorted(in_flight.items()))
 check(f"runs in flight: {counts})" in md, f"summary.md: no wall-time note with runs in flight {counts}")
+# Campaign cost: the store's one sitting record (the run above), its run files and wall hours.
+sit_dir = os.path.join(store, "sittings")
+sits = [json.load(open(os.path.join(sit_dir, n))) for n in os.listdir(sit_dir)] if os.path.isdir(sit_dir) else []
+check(len(sits) == 1, f"{sit_dir}: {len(sits)} sitting records, expected 1 (one `tunebench run`)")
+if sits:
+    n_files = len(os.listdir(os.path.join(store, "runs")))
+    want = (f"1 sitting recorded wrote {sits[0]['runs_finished']} run files in "
+            f"{sum(x['wall_seconds'] for x in sits) / 3600:.2f} h of wall time")
+    check(sits[0]["runs_finished"] == n_files and want in md, f"summary.md: no campaign cost '{want}' ({n_files} run files)")
 with open(os.path.join(out, "summary.tex")) as f:
     tex = f.read()
 check(tex.count("\\toprule") > 0 and tex.count("% " + command) == tex.count("\\begin{table}"),

@@ -1,0 +1,81 @@
+#include "bench/report_cost.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <utility>
+
+namespace tb::report {
+namespace {
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+CampaignCost campaign_cost(const std::vector<SittingRow>& sittings) {
+  CampaignCost c;
+  std::vector<std::pair<double, double>> spans;
+  for (const auto& s : sittings) {
+    ++c.sittings;
+    if (!s.ended) ++c.not_ended;
+    c.wall_seconds += s.wall_seconds;
+    c.cpu_seconds += s.cpu_seconds;
+    c.runs_finished += s.runs_finished;
+    spans.emplace_back(s.started_unix_s, std::max(s.started_unix_s, s.updated_unix_s));
+  }
+  std::sort(spans.begin(), spans.end());
+  double end = -1e300;
+  for (const auto& [a, b] : spans) {
+    if (a >= end) {
+      c.elapsed_seconds += b - a;
+      end = b;
+    } else if (b > end) {
+      c.elapsed_seconds += b - end;
+      end = b;
+    }
+  }
+  return c;
+}
+
+std::string campaign_cost_markdown(const std::vector<SittingRow>& sittings, std::size_t runs_in_store,
+                                   const std::string& command) {
+  std::string md = "## Campaign cost\n\n";
+  if (sittings.empty()) {
+    return md +
+           "No sitting records (DIR/sittings, docs/runner.md): the store was computed by a tunebench that did not "
+           "keep them.\n\n";
+  }
+  const CampaignCost c = campaign_cost(sittings);
+  const auto runs_recorded = static_cast<std::size_t>(c.runs_finished);
+  md += std::to_string(c.sittings) + " sitting" + (c.sittings == 1 ? "" : "s") + " recorded";
+  if (c.not_ended > 0) {
+    md += " (" + std::to_string(c.not_ended) +
+          " interrupted or still running, counted to its last finished run; the work of the runs it had in flight "
+          "is not counted)";
+  }
+  md += " wrote " + std::to_string(runs_recorded) + " run files in " + fixed(c.wall_seconds / 3600.0, 2) +
+        " h of wall time";
+  if (c.elapsed_seconds + 1.0 < c.wall_seconds) {
+    md += " (" + fixed(c.elapsed_seconds / 3600.0, 2) + " h with concurrent sittings counted once)";
+  }
+  md += " and " + fixed(c.cpu_seconds / 3600.0, 2) + " h of CPU time (user + system, all threads).";
+  if (runs_in_store > runs_recorded) {
+    md += " The other " + std::to_string(runs_in_store - runs_recorded) +
+          " run files of the store were computed in sittings without a record.";
+  }
+  md += "\n\n" + command +
+        "| sitting | started (UTC) | wall [h] | CPU [h] | runs | threads | machine | build |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : sittings) {
+    md += "| " + s.file + (s.ended ? "" : " (not ended)") + " | " + s.started_at + " | " +
+          fixed(s.wall_seconds / 3600.0, 3) + " | " + fixed(s.cpu_seconds / 3600.0, 3) + " | " +
+          std::to_string(static_cast<long long>(s.runs_finished)) + " | " + std::to_string(s.threads) + " | " + s.cpu +
+          " (" + std::to_string(s.hardware_threads) + " hardware threads) | " + s.build_revision + " |\n";
+  }
+  return md + "\n";
+}
+
+}  // namespace tb::report
