@@ -231,7 +231,7 @@ int run_report(const ReportArgs& args) {
           " comparisons of this report; A: "
           "Vargha-Delaney A = P(f_solver > f_baseline) + P(=) / 2 (below 0.5: the solver tends to lower f).\n\n";
   }
-  md += report::campaign_cost_markdown(store.sittings, store.runs.size(), command);
+  md += report::campaign_cost_markdown(store.sittings, store.runs.size(), command, store.unreadable_sittings);
   std::string tex = "% tunebench report: " + args.command_line + "\n% needs \\usepackage{booktabs}\n";
 
   Table csv_main;

@@ -303,15 +303,21 @@ int run_run(const RunArgs& args_in) {
     sitting.emplace(out, args.command_line, args.threads, in_flight,
                     std::to_string(args.shard_index) + "/" + std::to_string(args.shard_count), pending.size());
   }
-  // --start-for: no run starts after this instant; the ones in flight finish.
-  const bool start_limited = args.start_for_seconds > 0.0;
-  const auto start_until =
-      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                             std::chrono::duration<double>(args.start_for_seconds));
+  // --start-for: no run starts once this much time has passed (compared in seconds as a double, so any
+  // duration is safe; a nanosecond time_point would overflow above 292 years).
+  const auto sitting_start = std::chrono::steady_clock::now();
+  auto start_time_over = [&] {
+    return args.start_for_seconds > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - sitting_start).count() >=
+               args.start_for_seconds;
+  };
   std::atomic<std::size_t> started{0};
   auto worker = [&] {
     for (std::size_t k = queue.next(pending.size()); k < pending.size(); k = queue.next(k)) {
-      if (start_limited && std::chrono::steady_clock::now() >= start_until) break;  // run k is left for later
+      // Run k is left for a later sitting. If it is a serialised one, the queue keeps counting it in
+      // flight, which would hold back the other serialised runs; that is harmless only because the time
+      // stays over, so every worker stops at its next run.
+      if (start_time_over()) break;
       ++started;
       // A serialised run (one at a time) computes on its own thread, outside the pool: in the pool its
       // simulations, one at a time, would wait behind the packs of all the other runs in flight, and the

@@ -41,31 +41,40 @@ CampaignCost campaign_cost(const std::vector<SittingRow>& sittings) {
 }
 
 std::string campaign_cost_markdown(const std::vector<SittingRow>& sittings, std::size_t runs_in_store,
-                                   const std::string& command) {
+                                   const std::string& command, const std::vector<std::string>& unreadable) {
   std::string md = "## Campaign cost\n\n";
+  std::string left_out;
+  if (!unreadable.empty()) {
+    left_out = " Left out, not sitting records:";
+    for (std::size_t i = 0; i < unreadable.size(); ++i) left_out += (i ? ", " : " ") + unreadable[i];
+    left_out += ".";
+  }
   if (sittings.empty()) {
     return md +
            "No sitting records (DIR/sittings, docs/runner.md): the store was computed by a tunebench that did not "
-           "keep them.\n\n";
+           "keep them." +
+           left_out + "\n\n";
   }
   const CampaignCost c = campaign_cost(sittings);
   const auto runs_recorded = static_cast<std::size_t>(c.runs_finished);
-  md += std::to_string(c.sittings) + " sitting" + (c.sittings == 1 ? "" : "s") + " recorded";
-  if (c.not_ended > 0) {
-    md += " (" + std::to_string(c.not_ended) +
-          " interrupted or still running, counted to its last finished run; the work of the runs it had in flight "
-          "is not counted)";
-  }
-  md += " wrote " + std::to_string(runs_recorded) + " run files in " + fixed(c.wall_seconds / 3600.0, 2) +
-        " h of wall time";
+  md += "The " + std::to_string(c.sittings) + " recorded sitting" + (c.sittings == 1 ? "" : "s") + " wrote " +
+        std::to_string(runs_recorded) + " run files in " + fixed(c.wall_seconds / 3600.0, 2) + " h of wall time";
   if (c.elapsed_seconds + 1.0 < c.wall_seconds) {
     md += " (" + fixed(c.elapsed_seconds / 3600.0, 2) + " h with concurrent sittings counted once)";
   }
   md += " and " + fixed(c.cpu_seconds / 3600.0, 2) + " h of CPU time (user + system, all threads).";
+  if (c.not_ended > 0) {
+    const bool one = c.not_ended == 1;
+    md += " " + std::to_string(c.not_ended) + " of them did not end normally (interrupted, killed or still running) " +
+          (one ? "and counts up to its last record, which leaves out the work of the runs it had in flight"
+               : "and count up to their last records, which leave out the work of the runs they had in flight") +
+          ": for " + (one ? "it" : "them") + " these figures are a lower bound.";
+  }
   if (runs_in_store > runs_recorded) {
     md += " The other " + std::to_string(runs_in_store - runs_recorded) +
           " run files of the store were computed in sittings without a record.";
   }
+  md += left_out;
   md += "\n\n" + command +
         "| sitting | started (UTC) | wall [h] | CPU [h] | runs | threads | machine | build |\n"
         "|---|---|---|---|---|---|---|---|\n";

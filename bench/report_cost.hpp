@@ -24,7 +24,8 @@ CampaignCost campaign_cost(const std::vector<SittingRow>& sittings);
 
 /// The summary's paragraph and table of sittings; `runs_in_store`: run files present; `command`: the
 /// line that heads every table of the summary.
+/// `unreadable`: files of DIR/sittings left out (named in the text).
 std::string campaign_cost_markdown(const std::vector<SittingRow>& sittings, std::size_t runs_in_store,
-                                   const std::string& command = "");
+                                   const std::string& command = "", const std::vector<std::string>& unreadable = {});
 
 }  // namespace tb::report

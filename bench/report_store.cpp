@@ -1,6 +1,7 @@
 #include "bench/report_store.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -106,8 +107,9 @@ void read_run_file(const nlohmann::json& run_file, RunRow& r) {
   }
 }
 
-/// DIR/sittings/*.json. A file that is not a sitting record is an error naming it.
-std::vector<SittingRow> load_sittings(const fs::path& root) {
+/// DIR/sittings/*.json. A file that is not a sitting record is named in `unreadable` (and on stderr) and
+/// left out: the records are secondary to the runs, and one damaged record must not stop a report.
+std::vector<SittingRow> load_sittings(const fs::path& root, std::vector<std::string>& unreadable) {
   std::vector<SittingRow> out;
   std::error_code ec;
   if (!fs::is_directory(root / "sittings", ec)) return out;
@@ -119,11 +121,22 @@ std::vector<SittingRow> load_sittings(const fs::path& root) {
   std::sort(files.begin(), files.end());
   for (const auto& f : files) {
     const std::string where = quote_input(f.string());
-    const auto j = parse_json(read_file_text(f), where);
-    for (const char* key : {"started_unix_s", "updated_unix_s", "wall_seconds", "cpu_seconds", "runs_finished"}) {
-      if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
-        throw InputError("report: " + where + " is not a sitting record: no number '" + key + "'");
+    nlohmann::json j;
+    std::string problem;
+    try {
+      j = parse_json(read_file_text(f), where);
+      for (const char* key : {"started_unix_s", "updated_unix_s", "wall_seconds", "cpu_seconds", "runs_finished"}) {
+        if (problem.empty() && (!j.is_object() || !j.contains(key) || !j[key].is_number())) {
+          problem = "report: " + where + " is not a sitting record: no number '" + key + "'";
+        }
       }
+    } catch (const InputError& e) {
+      problem = e.what();
+    }
+    if (!problem.empty()) {
+      std::fprintf(stderr, "report: warning: %s; left out of the campaign cost\n", problem.c_str());
+      unreadable.push_back(f.filename().string());
+      continue;
     }
     SittingRow r;
     r.file = f.filename().string();
@@ -201,7 +214,7 @@ Store load_store(const std::string& dir) {
     }
   }
   if (s.runs.empty()) throw InputError("report: the run store " + quote_input(dir) + " holds no runs yet");
-  s.sittings = load_sittings(root);
+  s.sittings = load_sittings(root, s.unreadable_sittings);
   return s;
 }
 

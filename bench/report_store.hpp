@@ -62,8 +62,9 @@ struct SittingRow {
 struct Store {
   nlohmann::json manifest;
   std::vector<RunRow> runs;
-  std::vector<SittingRow> sittings;  ///< in order of start time; empty: none recorded
-  bool complete = false;             ///< rows from runs.jsonl (the campaign finished)
+  std::vector<SittingRow> sittings;              ///< in order of start time; empty: none recorded
+  std::vector<std::string> unreadable_sittings;  ///< file names in DIR/sittings that are not sitting records
+  bool complete = false;                         ///< rows from runs.jsonl (the campaign finished)
   std::size_t expected_runs = 0;
 };
 

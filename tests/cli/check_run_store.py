@@ -189,7 +189,10 @@ def main():
         folder = os.path.join(store, "sittings")
         if not os.path.isdir(folder):
             return []
-        return sorted((json.load(open(os.path.join(folder, f))) for f in os.listdir(folder)), key=lambda x: x["started_unix_s"])
+        names = os.listdir(folder)
+        check(all(n.endswith(".json") and not n.startswith(".") for n in names), f"{folder}: stray files {names}")
+        records = [json.load(open(os.path.join(folder, f))) for f in names if f.endswith(".json") and not f.startswith(".")]
+        return sorted(records, key=lambda x: x["started_unix_s"])
 
     run(exe, "run", suite_path, "--out", a, "--resume")
     sa = sittings(a)
@@ -211,6 +214,17 @@ def main():
     run(exe, "run", suite_path, "--out", e, "--resume", "--threads", "2")
     check(without_timing(check_store(e, suite)) == without_timing(rows_a), "the store completed after --start-for differs")
     check([x["runs_finished"] for x in sittings(e)] == [0, len(rows_a)], f"{e}: sittings {sittings(e)}")
+    # A limit that falls mid-campaign (how many runs it starts depends on the machine): the runs that
+    # started finish and are kept, the record counts them, and --resume completes the same store.
+    g = os.path.join(work, "start_for_mid")
+    run(exe, "run", suite_path, "--out", g, "--threads", "2", "--start-for", "0.05s")
+    sg = sittings(g)
+    n_files = len(os.listdir(os.path.join(g, "runs")))
+    check(len(sg) == 1 and sg[0]["runs_finished"] == n_files and sg[0]["runs_failed"] == 0
+          and sg[0]["runs_finished"] + sg[0]["runs_not_started"] == len(rows_a),
+          f"--start-for 0.05s: {n_files} run files, sitting record {sg}")
+    run(exe, "run", suite_path, "--out", g, "--resume", "--threads", "2")
+    check(without_timing(check_store(g, suite)) == without_timing(rows_a), "the store completed after --start-for 0.05s differs")
     p = run(exe, "run", suite_path, "--out", e, "--resume", "--start-for", "1 week", expect=2)
     check("--start-for = '1 week' is not a duration" in p.stderr, f"--start-for '1 week': {p.stderr}")
 

@@ -37,14 +37,19 @@ TEST(CampaignCost, MarkdownStatesRunsWithoutRecord) {
   // 3600 s and 7200 s of wall time (1 h + 2 h = 3.00 h), CPU 2 h + 4 h = 6.00 h, 30 run files of 50.
   const std::vector<SittingRow> s = {sitting(0, 3600, 7200, 10, true), sitting(10000, 17200, 14400, 20, true)};
   const std::string md = campaign_cost_markdown(s, 50);
-  EXPECT_NE(md.find("2 sittings recorded wrote 30 run files in 3.00 h of wall time and 6.00 h of CPU time"),
+  EXPECT_NE(md.find("The 2 recorded sittings wrote 30 run files in 3.00 h of wall time and 6.00 h of CPU time"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("The other 20 run files of the store were computed in sittings without a record"),
             std::string::npos)
       << md;
   EXPECT_EQ(md.find("counted once"), std::string::npos) << md;  // no overlap: nothing to say
+  EXPECT_EQ(md.find("lower bound"), std::string::npos) << md;   // both ended normally
   EXPECT_NE(campaign_cost_markdown({}, 5).find("No sitting records"), std::string::npos);
+  const std::string interrupted = campaign_cost_markdown({sitting(0, 60, 100, 3, false)}, 3, "", {"x.json"});
+  EXPECT_NE(interrupted.find("1 of them did not end normally"), std::string::npos) << interrupted;
+  EXPECT_NE(interrupted.find("lower bound"), std::string::npos) << interrupted;
+  EXPECT_NE(interrupted.find("Left out, not sitting records: x.json."), std::string::npos) << interrupted;
 }
 
 }  // namespace
