@@ -1,19 +1,11 @@
 #include "bench/report_cost.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <utility>
 
+#include "bench/table.hpp"
+
 namespace tb::report {
-namespace {
-
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-}  // namespace
 
 CampaignCost campaign_cost(const std::vector<SittingRow>& sittings) {
   CampaignCost c;
@@ -75,15 +67,15 @@ std::string campaign_cost_markdown(const std::vector<SittingRow>& sittings, std:
           " run files of the store were computed in sittings without a record.";
   }
   md += left_out;
-  md += "\n\n" + command +
-        "| sitting | started (UTC) | wall [h] | CPU [h] | runs | threads | machine | build |\n"
-        "|---|---|---|---|---|---|---|---|\n";
+  Table t;
+  t.header = {"sitting", "started (UTC)", "wall [h]", "CPU [h]", "runs", "threads", "machine", "build"};
   for (const auto& s : sittings) {
-    md += "| " + s.file + (s.ended ? "" : " (not ended)") + " | " + s.started_at + " | " +
-          fixed(s.wall_seconds / 3600.0, 3) + " | " + fixed(s.cpu_seconds / 3600.0, 3) + " | " +
-          std::to_string(static_cast<long long>(s.runs_finished)) + " | " + std::to_string(s.threads) + " | " + s.cpu +
-          " (" + std::to_string(s.hardware_threads) + " hardware threads) | " + s.build_revision + " |\n";
+    t.rows.push_back({s.file + (s.ended ? "" : " (not ended)"), s.started_at, fixed(s.wall_seconds / 3600.0, 3),
+                      fixed(s.cpu_seconds / 3600.0, 3), std::to_string(static_cast<long long>(s.runs_finished)),
+                      std::to_string(s.threads),
+                      s.cpu + " (" + std::to_string(s.hardware_threads) + " hardware threads)", s.build_revision});
   }
+  md += "\n\n" + command + t.markdown();
   return md + "\n";
 }
 

@@ -107,19 +107,25 @@ void read_run_file(const nlohmann::json& run_file, RunRow& r) {
   }
 }
 
-/// DIR/sittings/*.json. A file that is not a sitting record is named in `unreadable` (and on stderr) and
-/// left out: the records are secondary to the runs, and one damaged record must not stop a report.
-std::vector<SittingRow> load_sittings(const fs::path& root, std::vector<std::string>& unreadable) {
-  std::vector<SittingRow> out;
-  std::error_code ec;
-  if (!fs::is_directory(root / "sittings", ec)) return out;
+/// The files DIR/*.json in name order, leaving out hidden ones (the temporary files of core/output_file);
+/// none when DIR does not exist.
+std::vector<fs::path> json_files(const fs::path& dir) {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(root / "sittings")) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return files;
+  for (const auto& e : fs::directory_iterator(dir)) {
     const auto name = e.path().filename().string();
     if (e.is_regular_file() && e.path().extension() == ".json" && name[0] != '.') files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  for (const auto& f : files) {
+  return files;
+}
+
+/// DIR/sittings/*.json. A file that is not a sitting record is named in `unreadable` (and on stderr) and
+/// left out: the records are secondary to the runs, and one damaged record must not stop a report.
+std::vector<SittingRow> load_sittings(const fs::path& root, std::vector<std::string>& unreadable) {
+  std::vector<SittingRow> out;
+  for (const auto& f : json_files(root / "sittings")) {
     const std::string where = quote_input(f.string());
     nlohmann::json j;
     std::string problem;
@@ -198,15 +204,7 @@ Store load_store(const std::string& dir) {
       s.runs.push_back(std::move(r));
     }
   } else {
-    std::vector<fs::path> files;
-    if (fs::is_directory(root / "runs", ec)) {
-      for (const auto& e : fs::directory_iterator(root / "runs")) {
-        const auto name = e.path().filename().string();
-        if (e.is_regular_file() && e.path().extension() == ".json" && name[0] != '.') files.push_back(e.path());
-      }
-    }
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files) {
+    for (const auto& f : json_files(root / "runs")) {
       const auto j = parse_json(read_file_text(f), quote_input(f.string()));
       RunRow r = row_from_json(j, quote_input(f.string()));
       read_run_file(j, r);

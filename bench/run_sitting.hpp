@@ -36,7 +36,6 @@ class SittingRecord {
   void run_finished(bool wrote_file) noexcept;
   /// The sitting ended normally; `runs_not_started`: pending runs it left for a later sitting.
   void end(std::size_t runs_not_started) noexcept;
-  const std::filesystem::path& path() const { return path_; }
 
  private:
   void write_locked();
