@@ -73,20 +73,31 @@ std::string duration_text(double seconds) {
   return buf;
 }
 
-/// Mean wall time [s] of one evaluate() over the problem's start point x0 (when it has one) and points
-/// drawn uniformly in the box (fixed seed), at least 5 and at most 1000 points, about 0.5 s at most.
-/// Random points and the mean, not the centre or the median: a simulation that diverges ends early and
-/// is cheap, a stable one near the optimum is not. Still an estimate: points a solver visits can cost
-/// more (stage 2 refines its integration at some), so --dry-run calls it that.
-double seconds_per_evaluation(const AnyModel& model) {
+/// Measured cost of a problem's work [s, one thread, scalar: no SIMD lanes shared].
+struct EvaluationCost {
+  double seconds_per_evaluation = 0.0;   ///< mean over the sampled points whose simulation did not diverge
+  double final_seconds = 0.0;            ///< final_metrics() once (e.g. stage 2's held-out scoring)
+  std::size_t points = 0, diverged = 0;  ///< sampled points, of which diverged
+};
+
+/// Times evaluate() at the problem's start point x0 (when it has one) and at points drawn uniformly in
+/// the box (fixed seed): at least 5 and at most 1000 points, about 0.5 s at most, then final_metrics()
+/// once at the first point that did not diverge. The time per evaluation is the mean over the points
+/// that did not diverge (over all of them when every one did): a diverging simulation ends early and
+/// is cheap, but a solver spends its budget near good points, whose simulations run to the end, so the
+/// mean over random points of a box where many diverge (the wide box: about half) was far below what
+/// the runs cost. Still an estimate: points a solver visits can cost more (stage 2 refines its
+/// integration at some), so --dry-run calls it that.
+EvaluationCost measure_evaluation_cost(const AnyModel& model) {
   const ProblemInfo& info = model.info();
   Rng rng(1);
   std::vector<double> x(info.dim());
-  std::vector<double> times;
+  std::vector<double> stable_point;
+  double all_sum = 0.0, stable_sum = 0.0;
+  EvaluationCost cost;
   const auto start = Clock::now();
-  while (times.size() < 5 ||
-         (times.size() < 1000 && std::chrono::duration<double>(Clock::now() - start).count() < 0.5)) {
-    if (times.empty() && info.x0.size() == x.size()) {
+  while (cost.points < 5 || (cost.points < 1000 && std::chrono::duration<double>(Clock::now() - start).count() < 0.5)) {
+    if (cost.points == 0 && info.x0.size() == x.size()) {
       x = info.x0;
     } else {
       for (std::size_t i = 0; i < x.size(); ++i) x[i] = rng.uniform(info.lower[i], info.upper[i]);
@@ -94,11 +105,23 @@ double seconds_per_evaluation(const AnyModel& model) {
     Evaluation e;
     const auto t0 = Clock::now();
     model.evaluate(x, e);
-    times.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    ++cost.points;
+    all_sum += t;
+    if (e.diverged) {
+      ++cost.diverged;
+    } else {
+      stable_sum += t;
+      if (stable_point.empty()) stable_point = x;
+    }
   }
-  double sum = 0.0;
-  for (const double t : times) sum += t;
-  return sum / static_cast<double>(times.size());
+  const std::size_t stable = cost.points - cost.diverged;
+  cost.seconds_per_evaluation =
+      stable > 0 ? stable_sum / static_cast<double>(stable) : all_sum / static_cast<double>(cost.points);
+  const auto t0 = Clock::now();
+  (void)model.final_metrics(stable_point.empty() ? x : stable_point);
+  cost.final_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return cost;
 }
 
 /// The runs of this invocation's shard, in run order.
@@ -112,8 +135,8 @@ std::vector<const SuiteRun*> shard_runs(const Suite& suite, const RunArgs& args)
 
 int dry_run(const Suite& suite, const RunArgs& args, const std::string& out) {
   const auto runs = shard_runs(suite, args);
-  std::vector<double> t_eval;
-  for (const auto& p : suite.problems) t_eval.push_back(seconds_per_evaluation(p.model));
+  std::vector<EvaluationCost> costs;
+  for (const auto& p : suite.problems) costs.push_back(measure_evaluation_cost(p.model));
   std::printf("suite %s (hash %s): %zu problems, %zu solver configurations, %lld repetitions: %zu runs",
               suite.name.c_str(), suite.hash.c_str(), suite.problems.size(), suite.solvers.size(),
               static_cast<long long>(suite.repetitions), suite.runs.size());
@@ -121,38 +144,54 @@ int dry_run(const Suite& suite, const RunArgs& args, const std::string& out) {
   std::printf("\nstore %s\n", out.c_str());
   for (const auto& s : suite.skipped) std::printf("skipped: %s\n", s.c_str());
   std::printf("%-6s %-16s %-4s %-12s %s | %s\n", "index", "run_id", "rep", "est. time", "problem", "solver");
-  double total = 0.0;
-  std::size_t unbounded = 0;
+  double total = 0.0, total_left = 0.0;
+  std::size_t unbounded = 0, complete = 0;
   for (const SuiteRun* r : runs) {
+    // A run already in the store (a campaign to --resume) is listed as complete and left out of the
+    // cost of what is left.
+    const bool done = run_complete(out, suite, *r);
+    if (done) ++complete;
     const Budget& b = suite.problems[r->problem].budget;
     // Estimated cost: the evaluation limit (or the evaluation-equivalent limit) x the measured time of
-    // one evaluation; a time limit bounds it too. Without any limit the solver's own stopping rule
-    // decides, and no estimate is given.
+    // one evaluation, plus the final scoring; a time limit bounds it too. Without any limit the
+    // solver's own stopping rule decides, and no estimate is given.
     double evals = 0.0;
     if (b.max_evaluations > 0) evals = static_cast<double>(b.max_evaluations);
     if (b.max_evaluation_equivalents > 0) {
       evals = evals > 0 ? std::min(evals, b.max_evaluation_equivalents) : b.max_evaluation_equivalents;
     }
-    double est = evals > 0 ? evals * t_eval[r->problem] : -1.0;
+    const EvaluationCost& c = costs[r->problem];
+    double est = evals > 0 ? evals * c.seconds_per_evaluation + c.final_seconds : -1.0;
     if (b.max_seconds > 0) est = est >= 0 ? std::min(est, b.max_seconds) : b.max_seconds;
     if (est >= 0) {
       total += est;
+      if (!done) total_left += est;
     } else {
       ++unbounded;
     }
     std::printf("%-6zu %-16s %-4llu %-12s %s | %s\n", r->index, r->id.c_str(),
                 static_cast<unsigned long long>(r->repetition),
-                est >= 0 ? ("<= " + duration_text(est)).c_str() : "unbounded", suite.problems[r->problem].label.c_str(),
-                suite.solvers[r->solver].label.c_str());
+                done       ? "complete"
+                : est >= 0 ? duration_text(est).c_str()
+                           : "unbounded",
+                suite.problems[r->problem].label.c_str(), suite.solvers[r->solver].label.c_str());
   }
-  std::printf("measured time per evaluation (mean over x0 and random points of the box):\n");
+  std::printf(
+      "measured on one thread: time per evaluation (mean over the points of x0 and random points of the box whose "
+      "simulation did not diverge), final scoring of a run:\n");
   for (std::size_t i = 0; i < suite.problems.size(); ++i) {
-    std::printf("  %.3g s  %s\n", t_eval[i], suite.problems[i].label.c_str());
+    const EvaluationCost& c = costs[i];
+    std::printf("  %.3g s  %.3g s  (%zu of %zu points diverged)  %s\n", c.seconds_per_evaluation, c.final_seconds,
+                c.diverged, c.points, suite.problems[i].label.c_str());
   }
-  std::printf("estimated cost: at most %s of evaluation time on one thread (%.0f s)", duration_text(total).c_str(),
+  std::printf("estimated cost: about %s of evaluation time on one thread (%.0f s)", duration_text(total).c_str(),
               total);
   if (unbounded > 0) std::printf(", plus %zu runs without a budget (the solver's own stopping rule)", unbounded);
   std::printf("\n");
+  if (complete > 0) {
+    std::printf("in the store: %zu of these %zu runs complete; the rest: about %s (%.0f s)\n", complete, runs.size(),
+                duration_text(total_left).c_str(), total_left);
+  }
   return 0;
 }
 

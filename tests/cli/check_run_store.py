@@ -15,7 +15,7 @@ against definitions recomputed here, never against numbers the program prints:
   changed;
 - --threads 1 and --threads 2 give the same runs.csv apart from the wall-time column, and so do two
   shards (--shard 0/2, 1/2) into one folder;
-- --dry-run lists every run and writes nothing;
+- --dry-run lists every run and writes nothing; on a part-done store it marks the runs in it complete;
 - every sitting that computed runs left a record in DIR/sittings, whose runs_finished add up to the run
   files written; --start-for with a duration already over starts no run, ends normally (exit 0) and
   leaves every run to --resume, which then completes the same store as a single sitting;
@@ -223,6 +223,12 @@ def main():
     check(len(sg) == 1 and sg[0]["runs_finished"] == n_files and sg[0]["runs_failed"] == 0
           and sg[0]["runs_finished"] + sg[0]["runs_not_started"] == len(rows_a),
           f"--start-for 0.05s: {n_files} run files, sitting record {sg}")
+    # --dry-run on a store part done: the runs in it are listed as complete and out of what is left.
+    p = run(exe, "run", suite_path, "--out", g, "--dry-run")
+    listed_done = [l for l in p.stdout.splitlines() if l.split()[:1] and l.split()[0].isdigit() and " complete " in l]
+    check(len(listed_done) == n_files, f"--dry-run on a part-done store lists {len(listed_done)} complete, expected {n_files}")
+    check(n_files == 0 or f"in the store: {n_files} of these {len(rows_a)} runs complete" in p.stdout,
+          f"--dry-run on a part-done store:\n{p.stdout}")
     run(exe, "run", suite_path, "--out", g, "--resume", "--threads", "2")
     check(without_timing(check_store(g, suite)) == without_timing(rows_a), "the store completed after --start-for 0.05s differs")
     p = run(exe, "run", suite_path, "--out", e, "--resume", "--start-for", "1 week", expect=2)
