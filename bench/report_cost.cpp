@@ -49,18 +49,25 @@ std::string campaign_cost_markdown(const std::vector<SittingRow>& sittings, std:
   }
   const CampaignCost c = campaign_cost(sittings);
   const auto runs_recorded = static_cast<std::size_t>(c.runs_finished);
-  md += "The " + std::to_string(c.sittings) + " recorded sitting" + (c.sittings == 1 ? "" : "s") + " wrote " +
-        std::to_string(runs_recorded) + " run files in " + fixed(c.wall_seconds / 3600.0, 2) + " h of wall time";
+  const bool single = c.sittings == 1;
+  md += (single ? std::string("The recorded sitting") : "The " + std::to_string(c.sittings) + " recorded sittings") +
+        " wrote " + std::to_string(runs_recorded) + " run files in " + fixed(c.wall_seconds / 3600.0, 2) +
+        " h of wall time";
   if (c.elapsed_seconds + 1.0 < c.wall_seconds) {
     md += " (" + fixed(c.elapsed_seconds / 3600.0, 2) + " h with concurrent sittings counted once)";
   }
   md += " and " + fixed(c.cpu_seconds / 3600.0, 2) + " h of CPU time (user + system, all threads).";
+  // A sitting that did not end normally is counted up to its last record (rewritten when a run
+  // finishes, at most once a second): what it computed after that, including the runs it had in
+  // flight, which wrote no file, is missing.
   if (c.not_ended > 0) {
     const bool one = c.not_ended == 1;
-    md += " " + std::to_string(c.not_ended) + " of them did not end normally (interrupted, killed or still running) " +
-          (one ? "and counts up to its last record, which leaves out the work of the runs it had in flight"
-               : "and count up to their last records, which leave out the work of the runs they had in flight") +
-          ": for " + (one ? "it" : "them") + " these figures are a lower bound.";
+    const std::string which = single ? "It" : one ? "One of them" : std::to_string(c.not_ended) + " of them";
+    md += " " + which + " did not end normally (interrupted, killed or still running) and " +
+          (one ? "counts only up to its last record, written when a run finished"
+               : "count only up to their last records, written when a run finished") +
+          ": what " + (one ? "it" : "they") + " computed after that, the runs in flight included, is not in these " +
+          "figures, which are a lower bound.";
   }
   if (runs_in_store > runs_recorded) {
     md += " The other " + std::to_string(runs_in_store - runs_recorded) +

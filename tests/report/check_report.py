@@ -131,7 +131,7 @@ sits = [json.load(open(os.path.join(sit_dir, n))) for n in os.listdir(sit_dir)] 
 check(len(sits) == 1, f"{sit_dir}: {len(sits)} sitting records, expected 1 (one `tunebench run`)")
 if sits:
     n_files = len(os.listdir(os.path.join(store, "runs")))
-    want = (f"The 1 recorded sitting wrote {sits[0]['runs_finished']} run files in "
+    want = (f"The recorded sitting wrote {sits[0]['runs_finished']} run files in "
             f"{sum(x['wall_seconds'] for x in sits) / 3600:.2f} h of wall time")
     check(sits[0]["runs_finished"] == n_files and want in md, f"summary.md: no campaign cost '{want}' ({n_files} run files)")
 with open(os.path.join(out, "summary.tex")) as f:

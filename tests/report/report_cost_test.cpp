@@ -46,10 +46,14 @@ TEST(CampaignCost, MarkdownStatesRunsWithoutRecord) {
   EXPECT_EQ(md.find("counted once"), std::string::npos) << md;  // no overlap: nothing to say
   EXPECT_EQ(md.find("lower bound"), std::string::npos) << md;   // both ended normally
   EXPECT_NE(campaign_cost_markdown({}, 5).find("No sitting records"), std::string::npos);
+  // One sitting, not ended: its own wording (no "The 1 recorded sittings", no "1 of them").
   const std::string interrupted = campaign_cost_markdown({sitting(0, 60, 100, 3, false)}, 3, "", {"x.json"});
-  EXPECT_NE(interrupted.find("1 of them did not end normally"), std::string::npos) << interrupted;
+  EXPECT_NE(interrupted.find("The recorded sitting wrote 3 run files"), std::string::npos) << interrupted;
+  EXPECT_NE(interrupted.find("It did not end normally"), std::string::npos) << interrupted;
   EXPECT_NE(interrupted.find("lower bound"), std::string::npos) << interrupted;
   EXPECT_NE(interrupted.find("Left out, not sitting records: x.json."), std::string::npos) << interrupted;
+  const std::string two = campaign_cost_markdown({sitting(0, 60, 100, 3, false), sitting(100, 160, 100, 2, true)}, 5);
+  EXPECT_NE(two.find("One of them did not end normally"), std::string::npos) << two;
 }
 
 }  // namespace
