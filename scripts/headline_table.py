@@ -7,13 +7,21 @@ only) and the rank-sum test against the baseline. Numbers are copied from the re
 (nothing is computed here but formatting); solver labels are the suite file's spellings, matched to
 the canonical specs by their order in the manifest.
 
-    scripts/headline_table.py RUN_STORE REPORT_DIR [--target-index I] [--cv-threshold T]
+    scripts/headline_table.py RUN_STORE REPORT_DIR [--target-index I] [--cv-threshold T] [--findings]
 
 --target-index: which target of each problem's ladder (0 = the easiest; default 2, i.e. 1.01 f* for the
 default ladder f* (1 + 10^k), k = 0..-4). "no test": the baseline did not run on the problem, or one side
 has no feasible run.
 --cv-threshold: the CV stop's threshold (default 1e-4, the paper preset's cv_tol, docs/firefly.md).
 "n/a" in that column: the solver logs no generations (not a population method).
+--findings: instead of the table, two sentences made from the same success counts (the README's "what
+the study shows": every number and every comparison word in them is computed, none is typed in):
+  1. per problem, the population method (Firefly, pagmo) with the highest success rate against the
+     gradient solver (a label naming ipopt, ceres or an NLopt LD_ algorithm) with the highest: on how
+     many problems the first rate is higher, the same or lower, with the counts;
+  2. Firefly (each of its configurations) against the solver with the highest success rate, summed
+     over the problems (a rate: the robust problem may run fewer solvers).
+  Ties for the most successful are all named. Families are read from the suite file's labels.
 """
 import csv
 import json
@@ -39,6 +47,9 @@ def main():
     targets = {}
     for t in csv.DictReader(open(os.path.join(report, "summary_targets.csv"))):
         targets.setdefault((t["problem"], t["solver"]), []).append(t)
+    if "--findings" in sys.argv:
+        print(findings(rows, targets, labels, problem_labels, ti))
+        return
     cv_stop = {}
     for t in csv.DictReader(open(os.path.join(report, "stopping.csv"))):
         if t["criterion"] == "cv" and abs(float(t["threshold"]) - cv) <= 1e-12 * cv:
@@ -70,6 +81,82 @@ def main():
                    (f"{float(b['p_holm']):.2g}, {float(b['a_vargha_delaney']):.2f}" if b
                     else "baseline" if r["solver"] == baseline else "no test") + " |")
     print("\n".join(out))
+
+
+
+def family(label):
+    """'population', 'gradient' or 'other', from the suite file's spelling of a solver."""
+    if label.startswith("firefly") or label.startswith("pagmo:"):
+        return "population"
+    if "ipopt" in label or "ceres" in label or "algorithm=LD_" in label:
+        return "gradient"
+    return "other"
+
+
+def findings(rows, targets, labels, problem_labels, ti):
+    def target_row(problem, solver):
+        ts = sorted(targets.get((problem, solver), []), key=lambda t: -float(t["target"]))
+        return ts[ti] if len(ts) > ti else None
+
+    problems = list(dict.fromkeys(r["problem"] for r in rows))
+    name = lambda p: f"`{problem_labels.get(p, p)}`"
+    solver_name = lambda c: f"`{labels.get(c, c)}`"
+    counts = {"more": [], "as many": [], "fewer": []}
+    ratios = set()
+    firefly = {}  # label -> [successes, runs]
+    best_total = {}
+    for p in problems:
+        fstar = min((float(r["f_best"]) for r in rows if r["problem"] == p and r["f_best"] not in ("", "nan")),
+                    default=None)
+        best = {"population": (-1.0, []), "gradient": (-1.0, [])}  # family -> (success rate, [(solver, runs)])
+        for r in rows:
+            if r["problem"] != p:
+                continue
+            t = target_row(p, r["solver"])
+            if t is None:
+                continue
+            if fstar and fstar > 0:
+                ratios.add(f"{float(t['target']) / fstar:.3g}")
+            k, n = int(t["successes"]), int(t["runs"])
+            label = labels.get(r["solver"], r["solver"])
+            fam = family(label)
+            if fam in best and n > 0:
+                if k / n > best[fam][0]:
+                    best[fam] = (k / n, [(r["solver"], k, n)])
+                elif k / n == best[fam][0]:
+                    best[fam][1].append((r["solver"], k, n))
+            if label.startswith("firefly"):
+                firefly.setdefault(label, [0, 0])
+                firefly[label][0] += k
+                firefly[label][1] += n
+            best_total.setdefault(r["solver"], [0, 0])
+            best_total[r["solver"]][0] += k
+            best_total[r["solver"]][1] += n
+        (kp, sp), (kg, sg) = best["population"], best["gradient"]
+        if kp < 0 or kg < 0:
+            continue
+        word = "more" if kp > kg else "as many" if kp == kg else "fewer"
+
+        def who(group, plural):
+            if len(group) > 2:
+                return f"{len(group)} {plural} at " + ", ".join(sorted({f"{k}/{n}" for _, k, n in group}))
+            return " and ".join(f"{solver_name(s)} {k}/{n}" for s, k, n in group)
+        counts[word].append(f"{name(p)}: {who(sp, 'population methods')} against {who(sg, 'gradient solvers')}")
+    at = f"{next(iter(ratios))} f*" if len(ratios) == 1 else "the table's target"
+    compared = sum(len(v) for v in counts.values())
+    s1 = (f"At {at} (f*: the best final f of any run on the problem), the most successful population method "
+          f"reached the target at a higher rate than the most successful gradient solver on {len(counts['more'])} "
+          f"of the {compared} problems where both ran, at the same rate on {len(counts['as many'])} and at a lower "
+          f"rate on {len(counts['fewer'])} (" + "; ".join(counts["more"] + counts["as many"] + counts["fewer"]) + ").")
+    rate = lambda v: v[0] / v[1] if v[1] else 0.0  # by rate: a solver may run on fewer problems
+    top = max((rate(v) for v in best_total.values()), default=0.0)
+    leaders = [s for s, v in best_total.items() if rate(v) == top]
+    s2 = ("Summed over the problems, " +
+          ", ".join(f"{solver_name(next(c for c in best_total if labels.get(c, c) == l))} reached it in "
+                    f"{k} of {n} runs" for l, (k, n) in firefly.items()) +
+          "; the solver" + ("s" if len(leaders) > 1 else "") + " with the highest rate, " + " and ".join(
+              f"{solver_name(s)}, in {best_total[s][0]} of {best_total[s][1]}" for s in leaders) + ".")
+    return s1 + " " + s2
 
 
 main()

@@ -13,12 +13,17 @@ independent simulations, never against numbers the runner printed:
   at a fixed 1e-5 s step has an RMS error within 1e-3 (relative) of the f the run reported: no solver
   may exploit integration error (answers with errors of centimetres can be saturated, chattering
   loops where no integration meets 1e-3: docs/servo-model.md, "Measured accuracy");
-- a robust run's held-out score equals `tunebench robustness` at its answer.
+- a robust run's held-out score equals `tunebench robustness` at its answer;
+- `scripts/headline_table.py --findings` on the store's report: its counts (problems where the best
+  population method's success rate at 1.01 f* is above, equal to or below the best gradient solver's;
+  Firefly's successes summed over the problems; the highest rate) equal those recomputed here from
+  runs.csv (f* = the best feasible f_best of the problem, success = feasible and f_best <= 1.01 f*).
 Exits 1 with every problem found.
 """
 import csv
 import json
 import math
+import re
 import os
 import shutil
 import subprocess
@@ -123,7 +128,58 @@ def main():
                                   ("worst_m", "heldout_worst_rms_error_m"), ("diverged", "heldout_diverged")):
                     check(j[key] == m[name], f"{spec} / {solver}: {name} {m[name]!r} != robustness {key} {j[key]!r}")
     check(wide_checked >= 10, f"only {wide_checked} wide-box answers were re-simulated")
+    check_findings(tunebench, study_path, store, os.path.join(work, "report"), rows)
     print(f"study smoke: {len(rows)} runs, {wide_checked} wide-box answers re-simulated with RK4 at 1e-5 s")
+
+
+
+def check_findings(tunebench, study_path, store, report, rows):
+    r = subprocess.run([tunebench, "report", store, "--out", report, "--baseline", "firefly"], capture_output=True,
+                       text=True)
+    check(r.returncode == 0, f"tunebench report exit {r.returncode}: {r.stderr[-2000:]}")
+    script = os.path.join(os.path.dirname(os.path.abspath(study_path)), "..", "..", "scripts", "headline_table.py")
+    r = subprocess.run(["/usr/bin/python3", script, store, report, "--findings"], capture_output=True, text=True)
+    check(r.returncode == 0, f"headline_table.py --findings exit {r.returncode}: {r.stderr[-2000:]}")
+    if r.returncode != 0:
+        return
+    text = r.stdout
+    # Families from the canonical specs of runs.csv (the script reads the suite file's spellings).
+    population = lambda s: s.startswith("firefly") or s.startswith("pagmo:")
+    gradient = lambda s: s.startswith(("restarts:solver=ipopt", "restarts:solver=ceres",
+                                       "restarts:solver=nlopt:algorithm=LD_"))
+    by_problem = {}
+    for row in rows:
+        by_problem.setdefault(row["problem"], []).append(row)
+    above = same = below = 0
+    totals = {}
+    for problem, rs in by_problem.items():
+        fstar = min(float(x["f_best"]) for x in rs if x["feasible"] == "true")
+        success = {}
+        for x in rs:
+            k = 1 if x["feasible"] == "true" and float(x["f_best"]) <= fstar * (1 + 1e-2) else 0
+            success.setdefault(x["solver"], [0, 0])
+            success[x["solver"]][0] += k
+            success[x["solver"]][1] += 1
+        for solver, (k, n) in success.items():
+            totals.setdefault(solver, [0, 0])
+            totals[solver][0] += k
+            totals[solver][1] += n
+        pop = [k / n for s, (k, n) in success.items() if population(s)]
+        grad = [k / n for s, (k, n) in success.items() if gradient(s)]
+        if pop and grad:
+            above += max(pop) > max(grad)
+            same += max(pop) == max(grad)
+            below += max(pop) < max(grad)
+    want = (f"at a higher rate than the most successful gradient solver on {above} of the {above + same + below} "
+            f"problems where both ran, at the same rate on {same} and at a lower rate on {below}")
+    check(want in text, f"--findings: expected '{want}' in:\n{text}")
+    firefly = sorted(tuple(v) for s, v in totals.items() if s.startswith("firefly"))
+    said = sorted((int(k), int(n)) for k, n in re.findall(r"`firefly[^`]*` reached it in (\d+) of (\d+) runs", text))
+    check(said == firefly, f"--findings: Firefly's successes {said}, recomputed {firefly}:\n{text}")
+    top = max(k / n for k, n in totals.values())
+    m = re.search(r"with the highest rate, `[^`]*`, in (\d+) of (\d+)", text)
+    check(m is not None and int(m.group(1)) / int(m.group(2)) == top,
+          f"--findings: highest rate recomputed {top}:\n{text}")
 
 
 main()
