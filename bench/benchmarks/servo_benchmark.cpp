@@ -143,6 +143,46 @@ void BM_Batch_Poly7_WideBox(benchmark::State& state) {
   state.counters["lanes"] = tb::servo::simulate_batch_width();
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
 }
+// The study's noisy instance (1 um encoder, 1 um position noise, 0.2 bar pressure noise, noise seed 1)
+// at N gain sets within +-10 % of the wide-box optimum (41.8, 5812.7, 601.7) (seed 1), where a solver
+// spends its budget: one by one (Scalar) or through simulate_batch (Batch).
+std::vector<Gains> near_wide_optimum_sample(int n) {
+  std::mt19937_64 rng(1);
+  auto around = [&](double v) { return v * std::uniform_real_distribution<double>(0.9, 1.1)(rng); };
+  std::vector<Gains> g;
+  for (int i = 0; i < n; ++i) g.push_back({around(41.8), around(5812.7), around(601.7)});
+  return g;
+}
+tb::servo::SampledReference noisy_poly7_reference() {
+  auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
+  tb::servo::SensorParams sensors;
+  sensors.quantum_m = 1e-6;
+  sensors.noise_y_m = 1e-6;
+  sensors.noise_p_Pa = 2e4;
+  ref.set_sensors(sensors);
+  return ref;
+}
+void BM_Scalar_Poly7_WideSensors(benchmark::State& state) {
+  const auto ref = noisy_poly7_reference();
+  const auto gains = near_wide_optimum_sample(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    for (const Gains& g : gains) {
+      auto r = tb::servo::simulate({}, {}, g, ref, {});
+      benchmark::DoNotOptimize(r.rms_error_m);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+}
+void BM_Batch_Poly7_WideSensors(benchmark::State& state) {
+  const auto ref = noisy_poly7_reference();
+  const auto gains = near_wide_optimum_sample(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    auto r = tb::servo::simulate_batch({}, {}, gains, ref, {});
+    benchmark::DoNotOptimize(r.front().rms_error_m);
+  }
+  state.counters["lanes"] = tb::servo::simulate_batch_width();
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+}
 void BM_Scalar_Poly7_PaperBox(benchmark::State& state) {
   const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
   const auto gains = paper_box_sample(static_cast<int>(state.range(0)));
@@ -190,5 +230,7 @@ BENCHMARK(BM_Scalar_Poly7_PaperBox)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(bench
 BENCHMARK(BM_Batch_Poly7_PaperBox)->Arg(1)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Scalar_Poly7_WideBox)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_Batch_Poly7_WideBox)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Scalar_Poly7_WideSensors)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_Batch_Poly7_WideSensors)->Arg(16)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 BENCHMARK_MAIN();
