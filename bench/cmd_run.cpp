@@ -75,19 +75,23 @@ std::string duration_text(double seconds) {
 
 /// Measured cost of a problem's work [s, one thread, scalar: no SIMD lanes shared].
 struct EvaluationCost {
-  double seconds_per_evaluation = 0.0;   ///< mean over the sampled points whose simulation did not diverge
-  double final_seconds = 0.0;            ///< final_metrics() once (e.g. stage 2's held-out scoring)
-  std::size_t points = 0, diverged = 0;  ///< sampled points, of which diverged
+  double low_seconds = 0.0;                   ///< time per evaluation: mean over all sampled points
+  double high_seconds = 0.0;                  ///< mean over the sampled points that simulated to the end (neither
+                                              ///< diverged nor failed); = low_seconds when none did
+  double final_seconds = 0.0;                 ///< final_metrics() once (e.g. stage 2's held-out scoring); 0 without any
+  std::size_t points = 0, stopped_early = 0;  ///< sampled points, of which diverged or failed
+  std::string final_error;                    ///< what final_metrics() threw, if it did
 };
 
 /// Times evaluate() at the problem's start point x0 (when it has one) and at points drawn uniformly in
 /// the box (fixed seed): at least 5 and at most 1000 points, about 0.5 s at most, then final_metrics()
-/// once at the first point that did not diverge. The time per evaluation is the mean over the points
-/// that did not diverge (over all of them when every one did): a diverging simulation ends early and
-/// is cheap, but a solver spends its budget near good points, whose simulations run to the end, so the
-/// mean over random points of a box where many diverge (the wide box: about half) was far below what
-/// the runs cost. Still an estimate: points a solver visits can cost more (stage 2 refines its
-/// integration at some), so --dry-run calls it that.
+/// once (as a run calls it: only when the problem has final metrics) at the first point that simulated
+/// to the end, else at x0 or the last point. Two times per evaluation bracket what a run pays: a
+/// diverging (or failed) simulation ends early and is cheap; a solver's points are a mix of both (in
+/// the study's wide box, 93 % of random points diverge but 6-90 % of a solver's evaluations, by
+/// solver), and points a solver visits can cost more than any sampled one (stage 2 refines its
+/// integration at some). So --dry-run prints the range, and a lower bound only when no sampled point
+/// simulated to the end.
 EvaluationCost measure_evaluation_cost(const AnyModel& model) {
   const ProblemInfo& info = model.info();
   Rng rng(1);
@@ -108,19 +112,26 @@ EvaluationCost measure_evaluation_cost(const AnyModel& model) {
     const double t = std::chrono::duration<double>(Clock::now() - t0).count();
     ++cost.points;
     all_sum += t;
-    if (e.diverged) {
-      ++cost.diverged;
+    if (e.diverged || e.failed) {
+      ++cost.stopped_early;
     } else {
       stable_sum += t;
       if (stable_point.empty()) stable_point = x;
     }
   }
-  const std::size_t stable = cost.points - cost.diverged;
-  cost.seconds_per_evaluation =
-      stable > 0 ? stable_sum / static_cast<double>(stable) : all_sum / static_cast<double>(cost.points);
-  const auto t0 = Clock::now();
-  (void)model.final_metrics(stable_point.empty() ? x : stable_point);
-  cost.final_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  const std::size_t stable = cost.points - cost.stopped_early;
+  cost.low_seconds = all_sum / static_cast<double>(cost.points);
+  cost.high_seconds = stable > 0 ? stable_sum / static_cast<double>(stable) : cost.low_seconds;
+  if (!info.final_metric_names.empty()) {
+    const std::vector<double>& at = !stable_point.empty() ? stable_point : info.x0.size() == info.dim() ? info.x0 : x;
+    const auto t0 = Clock::now();
+    try {
+      (void)model.final_metrics(at);
+    } catch (const std::exception& e) {
+      cost.final_error = e.what();
+    }
+    cost.final_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  }
   return cost;
 }
 
@@ -135,7 +146,7 @@ std::vector<const SuiteRun*> shard_runs(const Suite& suite, const RunArgs& args)
 
 int dry_run(const Suite& suite, const RunArgs& args, const std::string& out) {
   const auto runs = shard_runs(suite, args);
-  std::vector<EvaluationCost> costs;
+  std::vector<EvaluationCost> costs;  // per problem
   for (const auto& p : suite.problems) costs.push_back(measure_evaluation_cost(p.model));
   std::printf("suite %s (hash %s): %zu problems, %zu solver configurations, %lld repetitions: %zu runs",
               suite.name.c_str(), suite.hash.c_str(), suite.problems.size(), suite.solvers.size(),
@@ -144,8 +155,9 @@ int dry_run(const Suite& suite, const RunArgs& args, const std::string& out) {
   std::printf("\nstore %s\n", out.c_str());
   for (const auto& s : suite.skipped) std::printf("skipped: %s\n", s.c_str());
   std::printf("%-6s %-16s %-4s %-12s %s | %s\n", "index", "run_id", "rep", "est. time", "problem", "solver");
-  double total = 0.0, total_left = 0.0;
+  double low = 0.0, high = 0.0, low_left = 0.0, high_left = 0.0;
   std::size_t unbounded = 0, complete = 0;
+  bool lower_bound_only = false;
   for (const SuiteRun* r : runs) {
     // A run already in the store (a campaign to --resume) is listed as complete and left out of the
     // cost of what is left.
@@ -161,36 +173,69 @@ int dry_run(const Suite& suite, const RunArgs& args, const std::string& out) {
       evals = evals > 0 ? std::min(evals, b.max_evaluation_equivalents) : b.max_evaluation_equivalents;
     }
     const EvaluationCost& c = costs[r->problem];
-    double est = evals > 0 ? evals * c.seconds_per_evaluation + c.final_seconds : -1.0;
-    if (b.max_seconds > 0) est = est >= 0 ? std::min(est, b.max_seconds) : b.max_seconds;
-    if (est >= 0) {
-      total += est;
-      if (!done) total_left += est;
+    double lo = evals > 0 ? evals * c.low_seconds + c.final_seconds : -1.0;
+    double hi = evals > 0 ? evals * c.high_seconds + c.final_seconds : -1.0;
+    if (b.max_seconds > 0) {
+      lo = lo >= 0 ? std::min(lo, b.max_seconds) : b.max_seconds;
+      hi = hi >= 0 ? std::min(hi, b.max_seconds) : b.max_seconds;
+    }
+    if (lo >= 0) {
+      low += lo;
+      high += hi;
+      if (!done) {
+        low_left += lo;
+        high_left += hi;
+      }
+      if (c.stopped_early == c.points) lower_bound_only = true;
     } else {
       ++unbounded;
     }
+    std::string est = "unbounded";
+    if (done) {
+      est = "complete";
+    } else if (lo >= 0) {
+      est = duration_text(lo);
+      if (hi > lo) est.append("-").append(duration_text(hi));
+    }
     std::printf("%-6zu %-16s %-4llu %-12s %s | %s\n", r->index, r->id.c_str(),
-                static_cast<unsigned long long>(r->repetition),
-                done       ? "complete"
-                : est >= 0 ? duration_text(est).c_str()
-                           : "unbounded",
-                suite.problems[r->problem].label.c_str(), suite.solvers[r->solver].label.c_str());
+                static_cast<unsigned long long>(r->repetition), est.c_str(), suite.problems[r->problem].label.c_str(),
+                suite.solvers[r->solver].label.c_str());
   }
   std::printf(
-      "measured on one thread: time per evaluation (mean over the points of x0 and random points of the box whose "
-      "simulation did not diverge), final scoring of a run:\n");
+      "measured on one thread: time per evaluation, the mean over x0 and random points of the box, and over those of "
+      "them that simulated to the end; the final scoring of a run:\n");
   for (std::size_t i = 0; i < suite.problems.size(); ++i) {
     const EvaluationCost& c = costs[i];
-    std::printf("  %.3g s  %.3g s  (%zu of %zu points diverged)  %s\n", c.seconds_per_evaluation, c.final_seconds,
-                c.diverged, c.points, suite.problems[i].label.c_str());
+    std::printf("  %.3g s  %.3g s  %.3g s  (%zu of %zu points diverged or failed%s)  %s\n", c.low_seconds,
+                c.high_seconds, c.final_seconds, c.stopped_early, c.points,
+                c.stopped_early == c.points ? ": the estimate is a lower bound" : "", suite.problems[i].label.c_str());
+    if (!c.final_error.empty()) {
+      std::printf("  warning: the final scoring of %s failed at the timed point: %s\n", suite.problems[i].label.c_str(),
+                  c.final_error.c_str());
+    }
   }
-  std::printf("estimated cost: about %s of evaluation time on one thread (%.0f s)", duration_text(total).c_str(),
-              total);
+  auto range = [](double lo, double hi, bool lower_bound) {
+    // Appended piece by piece: "lit" + std::string trips GCC 12's -Wrestrict false positive.
+    std::string t;
+    if (lower_bound) {
+      t.append("at least ").append(duration_text(lo)).append(" (");
+    }
+    t.append(duration_text(lo)).append(" to ").append(duration_text(hi));
+    if (lower_bound) t.append(" where points simulated to the end)");
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " (%.0f-%.0f s)", lo, hi);
+    return t.append(buf);
+  };
+  std::printf("estimated cost: %s of evaluation time on one thread", range(low, high, lower_bound_only).c_str());
   if (unbounded > 0) std::printf(", plus %zu runs without a budget (the solver's own stopping rule)", unbounded);
   std::printf("\n");
   if (complete > 0) {
-    std::printf("in the store: %zu of these %zu runs complete; the rest: about %s (%.0f s)\n", complete, runs.size(),
-                duration_text(total_left).c_str(), total_left);
+    std::printf("in the store: %zu of these %zu runs complete; the rest: %s\n", complete, runs.size(),
+                range(low_left, high_left, lower_bound_only).c_str());
+  } else if (fs::exists(fs::path(out) / "manifest.json")) {
+    std::printf(
+        "in the store: no run of this suite (a store of another suite, or of another version of it: "
+        "`tunebench run --resume` says what changed)\n");
   }
   return 0;
 }

@@ -71,7 +71,8 @@ std::string campaign_cost_markdown(const std::vector<SittingRow>& sittings, std:
   }
   if (runs_in_store > runs_recorded) {
     md += " The other " + std::to_string(runs_in_store - runs_recorded) +
-          " run files of the store were computed in sittings without a record.";
+          " run files of the store were computed in sittings without a record" +
+          (c.not_ended > 0 ? std::string(", or after the last record of a sitting that did not end normally.") : ".");
   }
   md += left_out;
   Table t;

@@ -4,8 +4,8 @@ runs with a feasible end, median final f [IQR], the success rate and ERT at one 
 ladder, median evaluation equivalents, the median evaluations to the CV stop (the stopping study's
 e_stop_median of the criterion cv at one threshold, with how many runs it fired in; population solvers
 only) and the rank-sum test against the baseline. Numbers are copied from the report's CSV files
-(nothing is computed here but formatting); solver labels are the suite file's spellings, matched to
-the canonical specs by their order in the manifest.
+(the table computes nothing but formatting; --findings compares them); solver labels are the suite
+file's spellings, matched to the canonical specs by their order in the manifest.
 
     scripts/headline_table.py RUN_STORE REPORT_DIR [--target-index I] [--cv-threshold T] [--findings]
 
@@ -16,16 +16,21 @@ has no feasible run.
 "n/a" in that column: the solver logs no generations (not a population method).
 --findings: instead of the table, two sentences made from the same success counts (the README's "what
 the study shows": every number and every comparison word in them is computed, none is typed in):
-  1. per problem, the population method (Firefly, pagmo) with the highest success rate against the
-     gradient solver (a label naming ipopt, ceres or an NLopt LD_ algorithm) with the highest: on how
-     many problems the first rate is higher, the same or lower, with the counts;
-  2. Firefly (each of its configurations) against the solver with the highest success rate, summed
-     over the problems (a rate: the robust problem may run fewer solvers).
-  Ties for the most successful are all named. Families are read from the suite file's labels.
+  1. per problem, the population method with the highest success rate against the gradient solver
+     with the highest: on how many problems the first rate is higher, the same or lower, with the
+     counts (tied solvers: both named, or their number when more than two tie);
+  2. Firefly (each of its configurations) against the solver with the highest success rate, each
+     summed over the problems it ran on (a rate: the robust problem runs fewer solvers).
+  Families, from the solver's name (after restarts:solver=, when restarted): population methods are
+  firefly, pagmo and NLopt's GN_ISRES, GN_ESCH and GN_CRS2_LM; gradient solvers are ipopt, ceres and
+  NLopt's LD_ and GD_ algorithms; the others (COBYLA, DIRECT, ...) are in neither. Exits 1 when a
+  sentence has nothing to say (no problem where both families ran, no Firefly, a target index past
+  the ladders).
 """
 import csv
 import json
 import os
+import re
 import sys
 import tomllib
 
@@ -48,7 +53,11 @@ def main():
     for t in csv.DictReader(open(os.path.join(report, "summary_targets.csv"))):
         targets.setdefault((t["problem"], t["solver"]), []).append(t)
     if "--findings" in sys.argv:
-        print(findings(rows, targets, labels, problem_labels, ti))
+        text = findings(rows, targets, labels, problem_labels, ti)
+        if text is None:
+            sys.exit("headline_table.py --findings: nothing to compare (no problem where a population method and a "
+                     "gradient solver both have a success count at this target index, or no Firefly run)")
+        print(text)
         return
     cv_stop = {}
     for t in csv.DictReader(open(os.path.join(report, "stopping.csv"))):
@@ -86,9 +95,13 @@ def main():
 
 def family(label):
     """'population', 'gradient' or 'other', from the suite file's spelling of a solver."""
-    if label.startswith("firefly") or label.startswith("pagmo:"):
+    head = label[len("restarts:solver="):] if label.startswith("restarts:solver=") else label
+    name, _, options = head.partition(":")
+    m = re.match(r"algorithm=([A-Za-z0-9_]+)", options)
+    algorithm = m.group(1).upper() if m else ""
+    if name in ("firefly", "pagmo") or (name == "nlopt" and algorithm in ("GN_ISRES", "GN_ESCH", "GN_CRS2_LM")):
         return "population"
-    if "ipopt" in label or "ceres" in label or "algorithm=LD_" in label:
+    if name in ("ipopt", "ceres") or (name == "nlopt" and algorithm.startswith(("LD_", "GD_"))):
         return "gradient"
     return "other"
 
@@ -116,7 +129,7 @@ def findings(rows, targets, labels, problem_labels, ti):
             if t is None:
                 continue
             if fstar and fstar > 0:
-                ratios.add(f"{float(t['target']) / fstar:.3g}")
+                ratios.add(f"{float(t['target']) / fstar:.6g}")
             k, n = int(t["successes"]), int(t["runs"])
             label = labels.get(r["solver"], r["solver"])
             fam = family(label)
@@ -144,14 +157,16 @@ def findings(rows, targets, labels, problem_labels, ti):
         counts[word].append(f"{name(p)}: {who(sp, 'population methods')} against {who(sg, 'gradient solvers')}")
     at = f"{next(iter(ratios))} f*" if len(ratios) == 1 else "the table's target"
     compared = sum(len(v) for v in counts.values())
-    s1 = (f"At {at} (f*: the best final f of any run on the problem), the most successful population method "
+    if compared == 0 or not firefly:
+        return None
+    s1 = (f"At {at} (f*: the best feasible final f of any run on the problem), the most successful population method "
           f"reached the target at a higher rate than the most successful gradient solver on {len(counts['more'])} "
           f"of the {compared} problems where both ran, at the same rate on {len(counts['as many'])} and at a lower "
           f"rate on {len(counts['fewer'])} (" + "; ".join(counts["more"] + counts["as many"] + counts["fewer"]) + ").")
     rate = lambda v: v[0] / v[1] if v[1] else 0.0  # by rate: a solver may run on fewer problems
     top = max((rate(v) for v in best_total.values()), default=0.0)
     leaders = [s for s, v in best_total.items() if rate(v) == top]
-    s2 = ("Summed over the problems, " +
+    s2 = ("Summed over the problems each ran on, " +
           ", ".join(f"{solver_name(next(c for c in best_total if labels.get(c, c) == l))} reached it in "
                     f"{k} of {n} runs" for l, (k, n) in firefly.items()) +
           "; the solver" + ("s" if len(leaders) > 1 else "") + " with the highest rate, " + " and ".join(

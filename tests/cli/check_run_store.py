@@ -223,11 +223,20 @@ def main():
     check(len(sg) == 1 and sg[0]["runs_finished"] == n_files and sg[0]["runs_failed"] == 0
           and sg[0]["runs_finished"] + sg[0]["runs_not_started"] == len(rows_a),
           f"--start-for 0.05s: {n_files} run files, sitting record {sg}")
-    # --dry-run on a store part done: the runs in it are listed as complete and out of what is left.
-    p = run(exe, "run", suite_path, "--out", g, "--dry-run")
-    listed_done = [l for l in p.stdout.splitlines() if l.split()[:1] and l.split()[0].isdigit() and " complete " in l]
-    check(len(listed_done) == n_files, f"--dry-run on a part-done store lists {len(listed_done)} complete, expected {n_files}")
-    check(n_files == 0 or f"in the store: {n_files} of these {len(rows_a)} runs complete" in p.stdout,
+    # --dry-run on a store part done: a copy of the complete store `a` without the run files of the
+    # runs with an odd index; exactly those are estimated, the others listed as complete.
+    h = os.path.join(work, "part_done")
+    shutil.copytree(a, h)
+    removed = {int(r["index"]) for r in rows_a if int(r["index"]) % 2 == 1}
+    for r in rows_a:
+        if int(r["index"]) in removed:
+            os.remove(os.path.join(h, "runs", r["run_id"] + ".json"))
+    p = run(exe, "run", suite_path, "--out", h, "--dry-run")
+    listed = [l.split() for l in p.stdout.splitlines() if l.split()[:1] and l.split()[0].isdigit()]
+    said_complete = {int(l[0]) for l in listed if l[3] == "complete"}
+    check(said_complete == {int(r["index"]) for r in rows_a} - removed,
+          f"--dry-run on a part-done store: runs listed complete {sorted(said_complete)}, removed {sorted(removed)}")
+    check(f"in the store: {len(rows_a) - len(removed)} of these {len(rows_a)} runs complete; the rest: " in p.stdout,
           f"--dry-run on a part-done store:\n{p.stdout}")
     run(exe, "run", suite_path, "--out", g, "--resume", "--threads", "2")
     check(without_timing(check_store(g, suite)) == without_timing(rows_a), "the store completed after --start-for 0.05s differs")
@@ -239,6 +248,7 @@ def main():
     listed = [l for l in p.stdout.splitlines() if l.split()[:1] and l.split()[0].isdigit()]
     check(len(listed) == len(rows_a), f"--dry-run lists {len(listed)} runs, expected {len(rows_a)}")
     check(not os.path.exists(d), "--dry-run created the output folder")
+    check("in the store:" not in p.stdout, f"--dry-run without a store speaks of one:\n{p.stdout}")
 
     if len(sys.argv) > 4:
         m = os.path.join(work, "mpi")

@@ -144,7 +144,8 @@ def check_findings(tunebench, study_path, store, report, rows):
         return
     text = r.stdout
     # Families from the canonical specs of runs.csv (the script reads the suite file's spellings).
-    population = lambda s: s.startswith("firefly") or s.startswith("pagmo:")
+    population = lambda s: s.startswith(("firefly", "pagmo:", "nlopt:algorithm=GN_ISRES", "nlopt:algorithm=GN_ESCH",
+                                         "nlopt:algorithm=GN_CRS2_LM"))
     gradient = lambda s: s.startswith(("restarts:solver=ipopt", "restarts:solver=ceres",
                                        "restarts:solver=nlopt:algorithm=LD_"))
     by_problem = {}
@@ -153,7 +154,11 @@ def check_findings(tunebench, study_path, store, report, rows):
     above = same = below = 0
     totals = {}
     for problem, rs in by_problem.items():
-        fstar = min(float(x["f_best"]) for x in rs if x["feasible"] == "true")
+        feasible = [float(x["f_best"]) for x in rs if x["feasible"] == "true"]
+        check(feasible, f"{problem}: no feasible run in the smoke study")
+        if not feasible:
+            continue
+        fstar = min(feasible)
         success = {}
         for x in rs:
             k = 1 if x["feasible"] == "true" and float(x["f_best"]) <= fstar * (1 + 1e-2) else 0
@@ -170,6 +175,7 @@ def check_findings(tunebench, study_path, store, report, rows):
             above += max(pop) > max(grad)
             same += max(pop) == max(grad)
             below += max(pop) < max(grad)
+    check(text.startswith("At 1.01 f* "), f"--findings: the target is not named 1.01 f*:\n{text}")
     want = (f"at a higher rate than the most successful gradient solver on {above} of the {above + same + below} "
             f"problems where both ran, at the same rate on {same} and at a lower rate on {below}")
     check(want in text, f"--findings: expected '{want}' in:\n{text}")

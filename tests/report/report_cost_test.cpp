@@ -52,8 +52,15 @@ TEST(CampaignCost, MarkdownStatesRunsWithoutRecord) {
   EXPECT_NE(interrupted.find("It did not end normally"), std::string::npos) << interrupted;
   EXPECT_NE(interrupted.find("lower bound"), std::string::npos) << interrupted;
   EXPECT_NE(interrupted.find("Left out, not sitting records: x.json."), std::string::npos) << interrupted;
-  const std::string two = campaign_cost_markdown({sitting(0, 60, 100, 3, false), sitting(100, 160, 100, 2, true)}, 5);
+  const std::string two = campaign_cost_markdown({sitting(0, 60, 100, 3, false), sitting(100, 160, 100, 2, true)}, 6);
   EXPECT_NE(two.find("One of them did not end normally"), std::string::npos) << two;
+  EXPECT_NE(two.find("computed in sittings without a record, or after the last record of a sitting that did not"),
+            std::string::npos)
+      << two;
+  const std::string three = campaign_cost_markdown(
+      {sitting(0, 60, 100, 3, false), sitting(100, 160, 100, 2, false), sitting(200, 260, 100, 2, true)}, 7);
+  EXPECT_NE(three.find("2 of them did not end normally"), std::string::npos) << three;
+  EXPECT_NE(three.find("count only up to their last records"), std::string::npos) << three;
 }
 
 }  // namespace
