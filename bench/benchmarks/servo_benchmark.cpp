@@ -99,6 +99,26 @@ void run_gradient(benchmark::State& state, const Gains& gains) {
 void BM_Gradient_Poly7_Empirical(benchmark::State& state) { run_gradient(state, Gains::empirical()); }
 void BM_Gradient_Poly7_Optimized(benchmark::State& state) { run_gradient(state, Gains::optimized()); }
 
+// The two paths over one set of gain sets: one by one through simulate() (Scalar) or through
+// simulate_batch (Batch: simulate_batch_width() per SIMD pack). items_per_second: simulations per second.
+void run_scalar(benchmark::State& state, const tb::servo::SampledReference& ref, const std::vector<Gains>& gains) {
+  for (auto _ : state) {
+    for (const Gains& g : gains) {
+      auto r = tb::servo::simulate({}, {}, g, ref, {});
+      benchmark::DoNotOptimize(r.rms_error_m);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+}
+void run_batch(benchmark::State& state, const tb::servo::SampledReference& ref, const std::vector<Gains>& gains) {
+  for (auto _ : state) {
+    auto r = tb::servo::simulate_batch({}, {}, gains, ref, {});
+    benchmark::DoNotOptimize(r.front().rms_error_m);
+  }
+  state.counters["lanes"] = tb::servo::simulate_batch_width();
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+}
+
 // N gain sets drawn uniformly from the paper box (seed 1), simulated one by one (Scalar) or through
 // simulate_batch (Batch: simulate_batch_width() per SIMD pack). items_per_second: simulations per
 // second; compare Batch/N with Scalar/N.
@@ -123,25 +143,12 @@ std::vector<Gains> wide_box_sample(int n) {
   return g;
 }
 void BM_Scalar_Poly7_WideBox(benchmark::State& state) {
-  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
-  const auto gains = wide_box_sample(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    for (const Gains& g : gains) {
-      auto r = tb::servo::simulate({}, {}, g, ref, {});
-      benchmark::DoNotOptimize(r.rms_error_m);
-    }
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  run_scalar(state, tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts),
+             wide_box_sample(static_cast<int>(state.range(0))));
 }
 void BM_Batch_Poly7_WideBox(benchmark::State& state) {
-  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
-  const auto gains = wide_box_sample(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    auto r = tb::servo::simulate_batch({}, {}, gains, ref, {});
-    benchmark::DoNotOptimize(r.front().rms_error_m);
-  }
-  state.counters["lanes"] = tb::servo::simulate_batch_width();
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  run_batch(state, tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts),
+            wide_box_sample(static_cast<int>(state.range(0))));
 }
 // The study's noisy instance (1 um encoder, 1 um position noise, 0.2 bar pressure noise, noise seed 1)
 // at N gain sets within +-10 % of the wide-box optimum (41.8, 5812.7, 601.7) (seed 1), where a solver
@@ -163,46 +170,18 @@ tb::servo::SampledReference noisy_poly7_reference() {
   return ref;
 }
 void BM_Scalar_Poly7_WideSensors(benchmark::State& state) {
-  const auto ref = noisy_poly7_reference();
-  const auto gains = near_wide_optimum_sample(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    for (const Gains& g : gains) {
-      auto r = tb::servo::simulate({}, {}, g, ref, {});
-      benchmark::DoNotOptimize(r.rms_error_m);
-    }
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  run_scalar(state, noisy_poly7_reference(), near_wide_optimum_sample(static_cast<int>(state.range(0))));
 }
 void BM_Batch_Poly7_WideSensors(benchmark::State& state) {
-  const auto ref = noisy_poly7_reference();
-  const auto gains = near_wide_optimum_sample(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    auto r = tb::servo::simulate_batch({}, {}, gains, ref, {});
-    benchmark::DoNotOptimize(r.front().rms_error_m);
-  }
-  state.counters["lanes"] = tb::servo::simulate_batch_width();
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  run_batch(state, noisy_poly7_reference(), near_wide_optimum_sample(static_cast<int>(state.range(0))));
 }
 void BM_Scalar_Poly7_PaperBox(benchmark::State& state) {
-  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
-  const auto gains = paper_box_sample(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    for (const Gains& g : gains) {
-      auto r = tb::servo::simulate({}, {}, g, ref, {});
-      benchmark::DoNotOptimize(r.rms_error_m);
-    }
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  run_scalar(state, tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts),
+             paper_box_sample(static_cast<int>(state.range(0))));
 }
 void BM_Batch_Poly7_PaperBox(benchmark::State& state) {
-  const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts);
-  const auto gains = paper_box_sample(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    auto r = tb::servo::simulate_batch({}, {}, gains, ref, {});
-    benchmark::DoNotOptimize(r.front().rms_error_m);
-  }
-  state.counters["lanes"] = tb::servo::simulate_batch_width();
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(gains.size()));
+  run_batch(state, tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, ControllerParams{}.Ts),
+            paper_box_sample(static_cast<int>(state.range(0))));
 }
 
 // The explicit RK4 reference at 1e-5 s, for scale.
