@@ -12,6 +12,9 @@ file's spellings, matched to the canonical specs by their order in the manifest.
 --target-index: which target of each problem's ladder (0 = the easiest; default 2, i.e. 1.01 f* for the
 default ladder f* (1 + 10^k), k = 0..-4). "no test": the baseline did not run on the problem, or one side
 has no feasible run.
+The last column, on problems scored on held-out plants (heldout=true, or a robust objective): the median over
+the feasible runs of heldout_mean_rms_error_m, the mean RMS error of the run's answer over the held-out set of
+plant variations (docs/stage2.md), so the robust instance's row can be compared with the nominal one's.
 --cv-threshold: the CV stop's threshold (default 1e-4, the paper preset's cv_tol, docs/firefly.md).
 "n/a" in that column: the solver logs no generations (not a population method).
 --findings: instead of the table, two sentences made from the same success counts (the README's "what
@@ -63,18 +66,23 @@ def main():
     for t in csv.DictReader(open(os.path.join(report, "stopping.csv"))):
         if t["criterion"] == "cv" and abs(float(t["threshold"]) - cv) <= 1e-12 * cv:
             cv_stop.setdefault((t["problem"], t["solver"]), t)  # target-independent: the first row
-    base = {(b["problem"], b["solver"]): b for b in csv.DictReader(open(os.path.join(report, "summary_baseline.csv")))}
+    base_file = os.path.join(report, "summary_baseline.csv")  # only with report --baseline
+    base = ({(b["problem"], b["solver"]): b for b in csv.DictReader(open(base_file))}
+            if os.path.exists(base_file) else {})
     baseline = next(iter(base.values()))["baseline"] if base else None
     g = lambda v: f"{float(v):.4g}" if v not in ("", None) else "n/a"
+    heldout = "metric.heldout_mean_rms_error_m_median"
+    has_heldout = {r["problem"] for r in rows if r.get(heldout) not in ("", None)}
     out = []
     problem = None
     for r in rows:
         if r["problem"] != problem:
             problem = r["problem"]
+            h = problem in has_heldout
             out += ["", f"`{problem_labels.get(problem, problem.split(':')[0])}` ({problem.count(',') + 1} options, see the report)", "",
                     "| solver | feasible / runs | median f [IQR] | success at target | ERT [evals] | median eval. equiv. "
-                    f"| evals to CV stop ({cv:g}), fired | vs baseline: p Holm, A |",
-                    "|---|---|---|---|---|---|---|---|"]
+                    f"| evals to CV stop ({cv:g}), fired | vs baseline: p Holm, A |" + (" held-out mean RMS [m] |" if h else ""),
+                    "|---|---|---|---|---|---|---|---|" + ("---|" if h else "")]
         ts = sorted(targets.get((r["problem"], r["solver"]), []), key=lambda t: -float(t["target"]))
         t = ts[ti] if len(ts) > ti else None
         med = g(r["f_median"])
@@ -88,7 +96,8 @@ def main():
                     if t else "n/a") + f" | {g(t['ert_evaluations']) if t and t['ert_evaluations'] != 'inf' else 'inf'} | "
                    f"{g(r['evaluation_equivalents_median'])} | {cv_text} | " +
                    (f"{float(b['p_holm']):.2g}, {float(b['a_vargha_delaney']):.2f}" if b
-                    else "baseline" if r["solver"] == baseline else "no test") + " |")
+                    else "baseline" if r["solver"] == baseline else "no test") + " |" +
+                   (f" {g(r.get(heldout))} |" if h else ""))
     print("\n".join(out))
 
 

@@ -17,7 +17,9 @@ independent simulations, never against numbers the runner printed:
 - `scripts/headline_table.py --findings` on the store's report: its counts (problems where the best
   population method's success rate at 1.01 f* is above, equal to or below the best gradient solver's;
   Firefly's successes summed over the problems; the highest rate) equal those recomputed here from
-  runs.csv (f* = the best feasible f_best of the problem, success = feasible and f_best <= 1.01 f*).
+  runs.csv (f* = the best feasible f_best of the problem, success = feasible and f_best <= 1.01 f*);
+- the headline table's held-out column: per problem, the solvers' medians of heldout_mean_rms_error_m over
+  their feasible runs, recomputed from runs.csv.
 Exits 1 with every problem found.
 """
 import csv
@@ -26,6 +28,7 @@ import math
 import re
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tomllib
@@ -186,6 +189,40 @@ def check_findings(tunebench, study_path, store, report, rows):
     m = re.search(r"with the highest rate, `[^`]*`, in (\d+) of (\d+)", text)
     check(m is not None and int(m.group(1)) / int(m.group(2)) == top,
           f"--findings: highest rate recomputed {top}:\n{text}")
+    check_heldout_column(script, study_path, store, report, by_problem)
+
+
+def check_heldout_column(script, study_path, store, report, by_problem):
+    """The table's last column: per problem, the solvers' medians of heldout_mean_rms_error_m over their
+    feasible runs (one run each here), as a multiset recomputed from runs.csv."""
+    r = subprocess.run(["/usr/bin/python3", script, store, report], capture_output=True, text=True)
+    check(r.returncode == 0, f"headline_table.py exit {r.returncode}: {r.stderr[-2000:]}")
+    if r.returncode != 0:
+        return
+    with open(study_path, "rb") as f:
+        written = [p["spec"] for p in tomllib.load(f)["problems"]]
+    resolved = [p["spec"] for p in json.load(open(os.path.join(store, "manifest.json")))["suite"]["problems"]]
+    canonical = dict(zip(written, resolved))
+    sections, current = {}, None
+    for line in r.stdout.splitlines():
+        m = re.match(r"^`([^`]+)` \(\d+ options", line)
+        if m:
+            current = canonical.get(m.group(1))
+            check(current is not None, f"headline table: unknown problem {m.group(1)}")
+            check(current in by_problem, f"headline table: {m.group(1)} has no runs")
+            sections[current] = []
+        elif current and line.startswith("| `"):
+            sections[current].append(line.rstrip(" |").rsplit("| ", 1)[1].strip())
+    check(set(sections) == set(by_problem), f"headline table sections {sorted(sections)} != runs.csv problems")
+    g = lambda v: f"{v:.4g}"
+    for problem, rs in by_problem.items():
+        per_solver = {}
+        for x in rs:
+            if x["feasible"] == "true" and x.get("metric.heldout_mean_rms_error_m", "") != "":
+                per_solver.setdefault(x["solver"], []).append(float(x["metric.heldout_mean_rms_error_m"]))
+        want = sorted(g(statistics.median(v)) for v in per_solver.values())
+        got = sorted(v for v in sections.get(problem, []) if v != "n/a")
+        check(got == want, f"headline table, {problem}: held-out column {got}, runs.csv gives {want}")
 
 
 main()
