@@ -3,9 +3,14 @@
 it is to the loop's stability boundary. Every number comes from the tunebench program:
 
     scripts/wide_box_optimum.py TUNEBENCH OUT_DIR [--seeds N] [--budget B]
+    scripts/wide_box_optimum.py TUNEBENCH OUT_DIR --from-store RUN_STORE
 
 1. For poly7 and TCH: `tunebench solve` with pagmo CMA-ES and with Firefly (defaults), seeds 1..N,
-   budget B evaluations each; the best feasible answer of all is the optimum found.
+   budget B evaluations each; the best feasible answer of all is the optimum found. With --from-store,
+   no solving: the candidates are the runs of a run store (e.g. results/study/runs) on the suite's
+   nominal wide-box instance of that trajectory (options bounds=wide and the trajectory's, heldout=true
+   allowed, nothing else: no sensor noise, no robust objective), read from the store's run files; the
+   table lists the best ten runs.
 2. Interior: the distance of each gain from its bounds, relative to the box width (log scale).
 3. Local check: f at the optimum with each gain alone scaled by 1 -+ 1 % (f must not be lower there).
 4. Stability margin: for each gain alone, and for all three scaled together, the smallest factor s > 1
@@ -19,8 +24,11 @@ problem's stage1=firefly,stage1_seed=1); the re-simulated f of the optimum shows
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
+import tomllib
 
 LOWER = [1.0, 100.0, 1.0]
 UPPER = [2000.0, 50000.0, 3000.0]
@@ -67,30 +75,68 @@ def margin(exe, trajectory, x, axes, direction):
     return math.exp(hi)
 
 
+def store_runs(store, trajectory):
+    """The feasible-or-not answers of a run store's runs on its nominal wide-box instance of `trajectory`."""
+    manifest = json.load(open(os.path.join(store, "manifest.json")))
+    with open(manifest["suite_file"], "rb") as f:
+        written = [p["spec"] for p in tomllib.load(f)["problems"]]
+    want = {"poly7": {"trajectory=poly7", "bounds=wide"}, "tch": {"stage1=firefly", "stage1_seed=1", "bounds=wide"}}[trajectory]
+    specs = set()
+    for w, resolved in zip(written, manifest["suite"]["problems"]):
+        options = set(w.split(":", 1)[1].split(",")) - {"heldout=true", "trajectory=tch"} if ":" in w else set()
+        if options == want:
+            specs.add(resolved["spec"])
+    if len(specs) != 1:
+        raise SystemExit(f"{store}: {len(specs)} nominal wide-box {trajectory} instances in its suite (need one)")
+    spec = specs.pop()
+    runs = []
+    folder = os.path.join(store, "runs")
+    for name in sorted(os.listdir(folder)):
+        if name.endswith(".json"):
+            j = json.load(open(os.path.join(folder, name)))
+            if j["problem"] == spec and j.get("x"):
+                runs.append({"solver": j["solver"].split(",")[0], "seed": j["repetition"], "f": j["f"], "x": j["x"],
+                             "feasible": j["feasible"], "run_id": j["run_id"]})
+    if not runs:
+        raise SystemExit(f"{store}: no run with an answer on {spec.split(',plant.')[0]}")
+    return next(w for w, r in zip(written, manifest["suite"]["problems"]) if r["spec"] == spec), runs
+
+
 def main():
     exe, out = sys.argv[1], sys.argv[2]
+    store = sys.argv[sys.argv.index("--from-store") + 1] if "--from-store" in sys.argv else None
     seeds = int(sys.argv[sys.argv.index("--seeds") + 1]) if "--seeds" in sys.argv else 3
     budget = int(sys.argv[sys.argv.index("--budget") + 1]) if "--budget" in sys.argv else 1000
     os.makedirs(out, exist_ok=True)
-    command = " ".join(["scripts/wide_box_optimum.py"] + [os.path.basename(exe) if a == exe else a for a in sys.argv[1:]])
+    command = " ".join(["scripts/wide_box_optimum.py"] +
+                       [os.path.basename(exe) if a == exe and os.path.isabs(a) else a for a in sys.argv[1:]])
+    scratch = tempfile.mkdtemp(prefix="wide_box_optimum.")  # the stage-1 result the TCH simulations read
     report = {"command": command, "budget": budget, "seeds": seeds, "trajectories": {}}
+    if store:
+        report = {"command": command, "store": store, "trajectories": {}}
+        source = (f"best feasible answer of the runs in the run store `{store}` (every solver and repetition of its "
+                  "suite on the instance)")
+    else:
+        source = f"best feasible answer of pagmo CMA-ES and Firefly (defaults), seeds 1..{seeds}, {budget} evaluations each"
     md = ["# Where the wide box's optimum lies", "", f"Command: `{command}`", "",
-          f"servo.stage2:bounds=wide (Kp in [1, 2000], Kd in [100, 50000], lambda in [1, 3000]); best feasible "
-          f"answer of pagmo CMA-ES and Firefly (defaults), seeds 1..{seeds}, {budget} evaluations each.", ""]
+          f"servo.stage2:bounds=wide (Kp in [1, 2000], Kd in [100, 50000], lambda in [1, 3000]); {source}.", ""]
     for trajectory in ("poly7", "tch"):
         problem = f"servo.stage2:trajectory={trajectory},bounds=wide" + (",stage1=firefly,stage1_seed=1" if trajectory == "tch" else "")
         runs = []
-        for solver in ("pagmo:algorithm=cmaes", "firefly"):
-            for seed in range(1, seeds + 1):
-                j = solve(exe, problem, solver, seed, budget)
-                runs.append({"solver": solver, "seed": seed, "f": j["f"], "x": j["x"], "feasible": j["feasible"]})
-                print(f"{trajectory} {solver} seed {seed}: f {j['f']:.6e} at {j['x']}", flush=True)
+        if store:
+            problem, runs = store_runs(store, trajectory)
+        else:
+            for solver in ("pagmo:algorithm=cmaes", "firefly"):
+                for seed in range(1, seeds + 1):
+                    j = solve(exe, problem, solver, seed, budget)
+                    runs.append({"solver": solver, "seed": seed, "f": j["f"], "x": j["x"], "feasible": j["feasible"]})
+                    print(f"{trajectory} {solver} seed {seed}: f {j['f']:.6e} at {j['x']}", flush=True)
         best = min((r for r in runs if r["feasible"]), key=lambda r: r["f"])
         x = best["x"]
         ref = "poly7"
         if trajectory == "tch":
             # The problem's TCH (stage 1, Firefly, seed 1), saved once instead of recomputed by every simulate.
-            ref = os.path.join(out, "stage1_firefly_seed1.json")
+            ref = os.path.join(scratch, "stage1_firefly_seed1.json")
             subprocess.run([exe, "solve", "--problem", "servo.stage1", "--solver", "firefly", "--seed", "1", "--save", ref],
                            check=True, capture_output=True)
         f0 = simulate(exe, ref, x)["rms_error_m"]
@@ -107,13 +153,17 @@ def main():
             margins[label] = {"up": margin(exe, ref, x, axes, +1), "down": margin(exe, ref, x, axes, -1)}
         report["trajectories"][trajectory] = {"problem": problem, "runs": runs, "best": best, "f_resimulated": f0,
                                               "log_position_in_box": position, "local": local, "margins": margins}
-        md += [f"## {trajectory}", "", f"Problem `{problem}`.", "", "| solver | seed | f [m] | Kp | Kd | lambda |",
+        md += [f"## {trajectory}", "", f"Problem `{problem}`.", "",
+               f"| solver | {'repetition' if store else 'seed'} | f [m] | Kp | Kd | lambda |",
                "|---|---|---|---|---|---|"]
-        for r in runs:
+        shown = sorted(runs, key=lambda r: (not r["feasible"], r["f"]))[:10] if store else runs
+        if store:
+            md[-2:-2] = [f"{len(runs)} runs with an answer, {sum(r['feasible'] for r in runs)} of them feasible; the ten best:", ""]
+        for r in shown:
             md.append(f"| `{r['solver']}` | {r['seed']} | {r['f']:.5e}{'' if r['feasible'] else ' (infeasible)'} | "
                       f"{r['x'][0]:.4g} | {r['x'][1]:.5g} | {r['x'][2]:.4g} |")
         md += ["", f"Best: f = {best['f']:.5e} m at Kp = {x[0]:.5g} 1/s, Kd = {x[1]:.6g} N s/m, lambda = {x[2]:.5g} 1/s "
-               f"({best['solver']}, seed {best['seed']}); re-simulated: {f0:.5e} m.", "",
+               f"({best['solver']}, {'repetition' if store else 'seed'} {best['seed']}); re-simulated: {f0:.5e} m.", "",
                "Position in the box on a log scale (0 = lower bound, 1 = upper bound): " +
                ", ".join(f"{NAMES[i]} {position[i]:.3f}" for i in range(3)) + ".", "",
                "f with one gain scaled (local check):", "", "| gain | x0.99 | x1.01 |", "|---|---|---|"]
@@ -129,6 +179,7 @@ def main():
         json.dump(report, f, indent=1)
     with open(os.path.join(out, "optimum.md"), "w") as f:
         f.write("\n".join(md) + "\n")
+    shutil.rmtree(scratch)
 
 
 main()
