@@ -245,6 +245,14 @@ add_test(NAME cli.study_smoke
 # Labelled slow as well: 7 minutes in a Release build, so the sanitizer pass (ctest -LE slow) leaves it out.
 set_tests_properties(cli.study_smoke PROPERTIES LABELS "smoke;slow" TIMEOUT 1800)
 
+# The committed headline study exploits no integration error: each solver's best wide-box answer in
+# results/study/runs re-simulates with RK4 at a fixed 1e-5 s step to within 1e-3 (42 simulations, ~15 s;
+# labelled slow so that the sanitizer pass leaves it out).
+add_test(NAME cli.study_answers_resimulate
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study_answers.py $<TARGET_FILE:tunebench>
+                 ${PROJECT_SOURCE_DIR}/results/study/runs ${CMAKE_CURRENT_BINARY_DIR}/study_answers)
+set_tests_properties(cli.study_answers_resimulate PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+
 # The shipped suites resolve (every problem builds, every solver fits, pagmo included): --dry-run lists
 # their runs (problems x solvers x 30 repetitions) without running them.
 tunebench_cli_test(suite_paper_resolves 0 "30 repetitions: 570 runs" run ${PROJECT_SOURCE_DIR}/bench/suites/paper.toml --dry-run)
