@@ -23,7 +23,11 @@ the study shows": every number and every comparison word in them is computed, no
      with the highest: on how many problems the first rate is higher, the same or lower, with the
      counts (tied solvers: both named, or their number when more than two tie);
   2. Firefly (each of its configurations) against the solver with the highest success rate, each
-     summed over the problems it ran on (a rate: the robust problem runs fewer solvers).
+     summed over the problems it ran on (a rate: the robust problem runs fewer solvers);
+  and, when the report holds a robust problem (objective=mean or worst) and its nominal counterpart (the
+  same options without objective/tuning_*, with heldout=true), a third: for how many of the solvers that
+  ran both the robust answers' median held-out mean RMS error is lower or higher than the nominal
+  answers', with the range of the solvers' medians of diverged held-out plants on each.
   Families, from the solver's name (after restarts:solver=, when restarted): population methods are
   firefly, pagmo and NLopt's GN_ISRES, GN_ESCH and GN_CRS2_LM; gradient solvers are ipopt, ceres and
   NLopt's LD_ and GD_ algorithms; the others (COBYLA, DIRECT, ...) are in neither. Exits 1 when a
@@ -180,7 +184,44 @@ def findings(rows, targets, labels, problem_labels, ti):
                     f"{k} of {n} runs" for l, (k, n) in firefly.items()) +
           "; the solver" + ("s" if len(leaders) > 1 else "") + " with the highest rate, " + " and ".join(
               f"{solver_name(s)}, in {best_total[s][0]} of {best_total[s][1]}" for s in leaders) + ".")
-    return s1 + " " + s2
+    s3 = heldout_sentence(rows, labels, problem_labels)
+    return s1 + " " + s2 + (" " + s3 if s3 else "")
+
+
+def heldout_sentence(rows, labels, problem_labels):
+    """Robust tuning against nominal tuning on the held-out plants: for each robust problem (objective=mean
+    or worst) and its nominal counterpart (the same options without objective/tuning_*, with heldout=true),
+    how many of the solvers that ran both have a lower or a higher median held-out mean RMS error on the
+    robust one, and the range of their medians of held-out diverged plants. None when no such pair."""
+    strip_robust = lambda o: {x for x in o if not x.startswith(("objective=", "tuning_samples=", "tuning_seed="))}
+    options = {p: set(p.split(":", 1)[1].split(",")) for p in dict.fromkeys(r["problem"] for r in rows) if ":" in p}
+    med = lambda r, k: float(r[k]) if r.get(k) not in ("", None, "nan") else None
+    out = []
+    for robust, o in options.items():
+        if not any(x in ("objective=mean", "objective=worst") for x in o):
+            continue
+        nominal = next((p for p, q in options.items() if "heldout=true" in q and not any(x.startswith("objective=") for x in q)
+                        and q - {"heldout=true"} == strip_robust(o)), None)
+        if nominal is None:
+            continue
+        at = lambda p: {r["solver"]: r for r in rows if r["problem"] == p}
+        rr, rn = at(robust), at(nominal)
+        pairs = [(rr[s], rn[s]) for s in rr if s in rn and med(rr[s], "metric.heldout_mean_rms_error_m_median") is not None
+                 and med(rn[s], "metric.heldout_mean_rms_error_m_median") is not None]
+        if not pairs:
+            continue
+        key, div = "metric.heldout_mean_rms_error_m_median", "metric.heldout_diverged_median"
+        lower = sum(med(a, key) < med(b, key) for a, b in pairs)
+        higher = sum(med(a, key) > med(b, key) for a, b in pairs)
+        span = lambda v: f"{min(v):g} to {max(v):g}" if min(v) != max(v) else f"{min(v):g}"
+        dr = [med(a, div) for a, _ in pairs if med(a, div) is not None]
+        dn = [med(b, div) for _, b in pairs if med(b, div) is not None]
+        out.append(f"Scored on the held-out plants, the answers of the robust instance `{problem_labels.get(robust, robust)}` "
+                   f"had a lower median held-out mean RMS error than those of `{problem_labels.get(nominal, nominal)}` "
+                   f"for {lower} of the {len(pairs)} solvers that ran both and a higher one for {higher} (medians "
+                   f"of diverged held-out plants per solver: {span(dr) if dr else 'n/a'} against "
+                   f"{span(dn) if dn else 'n/a'}).")
+    return " ".join(out) if out else None
 
 
 main()

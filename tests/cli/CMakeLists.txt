@@ -253,6 +253,13 @@ add_test(NAME cli.study_answers_resimulate
                  ${PROJECT_SOURCE_DIR}/results/study/runs ${CMAKE_CURRENT_BINARY_DIR}/study_answers)
 set_tests_properties(cli.study_answers_resimulate PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
 
+# The committed study's report CSVs equal a fresh `tunebench report` of its store, and the README holds the
+# headline table and findings that scripts/headline_table.py makes from it.
+add_test(NAME cli.study_report_current
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study_current.py $<TARGET_FILE:tunebench>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/study_current)
+set_tests_properties(cli.study_report_current PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+
 # The shipped suites resolve (every problem builds, every solver fits, pagmo included): --dry-run lists
 # their runs (problems x solvers x 30 repetitions) without running them.
 tunebench_cli_test(suite_paper_resolves 0 "30 repetitions: 570 runs" run ${PROJECT_SOURCE_DIR}/bench/suites/paper.toml --dry-run)

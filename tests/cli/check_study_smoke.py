@@ -18,6 +18,8 @@ independent simulations, never against numbers the runner printed:
   population method's success rate at 1.01 f* is above, equal to or below the best gradient solver's;
   Firefly's successes summed over the problems; the highest rate) equal those recomputed here from
   runs.csv (f* = the best feasible f_best of the problem, success = feasible and f_best <= 1.01 f*);
+- --findings' third sentence (robust against nominal tuning on the held-out plants): its counts of solvers
+  with a lower and a higher held-out mean RMS error, recomputed from runs.csv;
 - the headline table's held-out column: per problem, the solvers' medians of heldout_mean_rms_error_m over
   their feasible runs, recomputed from runs.csv.
 Exits 1 with every problem found.
@@ -190,6 +192,26 @@ def check_findings(tunebench, study_path, store, report, rows):
     check(m is not None and int(m.group(1)) / int(m.group(2)) == top,
           f"--findings: highest rate recomputed {top}:\n{text}")
     check_heldout_column(script, study_path, store, report, by_problem)
+    check_heldout_sentence(text, study_path, store, by_problem)
+
+
+def check_heldout_sentence(text, study_path, store, by_problem):
+    """--findings' third sentence: robust (objective=mean) against nominal wide-box poly7 tuning, per solver
+    that has a feasible run on both, by held-out mean RMS error (one repetition: the median is the run's)."""
+    with open(study_path, "rb") as f:
+        written = [p["spec"] for p in tomllib.load(f)["problems"]]
+    resolved = [p["spec"] for p in json.load(open(os.path.join(store, "manifest.json")))["suite"]["problems"]]
+    canonical = dict(zip(written, resolved))
+    robust = canonical["servo.stage2:trajectory=poly7,bounds=wide,objective=mean,tuning_samples=4"]
+    nominal = canonical["servo.stage2:trajectory=poly7,bounds=wide,heldout=true"]
+    value = lambda rs: {x["solver"]: float(x["metric.heldout_mean_rms_error_m"]) for x in rs
+                        if x["feasible"] == "true" and x.get("metric.heldout_mean_rms_error_m", "") != ""}
+    vr, vn = value(by_problem[robust]), value(by_problem[nominal])
+    both = [s for s in vr if s in vn]
+    lower = sum(vr[s] < vn[s] for s in both)
+    higher = sum(vr[s] > vn[s] for s in both)
+    want = f"for {lower} of the {len(both)} solvers that ran both and a higher one for {higher}"
+    check(want in text, f"--findings: expected '{want}' in:\n{text}")
 
 
 def check_heldout_column(script, study_path, store, report, by_problem):
