@@ -41,6 +41,9 @@ import re
 import sys
 import tomllib
 
+HELDOUT_MEAN = "metric.heldout_mean_rms_error_m_median"  # the report's column the held-out figures come from
+HELDOUT_DIVERGED = "metric.heldout_diverged_median"
+
 
 def main():
     store, report = sys.argv[1], sys.argv[2]
@@ -75,8 +78,7 @@ def main():
             if os.path.exists(base_file) else {})
     baseline = next(iter(base.values()))["baseline"] if base else None
     g = lambda v: f"{float(v):.4g}" if v not in ("", None) else "n/a"
-    heldout = "metric.heldout_mean_rms_error_m_median"
-    has_heldout = {r["problem"] for r in rows if r.get(heldout) not in ("", None)}
+    has_heldout = {r["problem"] for r in rows if r.get(HELDOUT_MEAN) not in ("", None)}
     out = []
     problem = None
     for r in rows:
@@ -101,7 +103,7 @@ def main():
                    f"{g(r['evaluation_equivalents_median'])} | {cv_text} | " +
                    (f"{float(b['p_holm']):.2g}, {float(b['a_vargha_delaney']):.2f}" if b
                     else "baseline" if r["solver"] == baseline else "no test") + " |" +
-                   (f" {g(r.get(heldout))} |" if h else ""))
+                   (f" {g(r.get(HELDOUT_MEAN))} |" if h else ""))
     print("\n".join(out))
 
 
@@ -184,18 +186,20 @@ def findings(rows, targets, labels, problem_labels, ti):
                     f"{k} of {n} runs" for l, (k, n) in firefly.items()) +
           "; the solver" + ("s" if len(leaders) > 1 else "") + " with the highest rate, " + " and ".join(
               f"{solver_name(s)}, in {best_total[s][0]} of {best_total[s][1]}" for s in leaders) + ".")
-    s3 = heldout_sentence(rows, labels, problem_labels)
+    s3 = heldout_sentence(rows, problem_labels)
     return s1 + " " + s2 + (" " + s3 if s3 else "")
 
 
-def heldout_sentence(rows, labels, problem_labels):
+def heldout_sentence(rows, problem_labels):
     """Robust tuning against nominal tuning on the held-out plants: for each robust problem (objective=mean
     or worst) and its nominal counterpart (the same options without objective/tuning_*, with heldout=true),
     how many of the solvers that ran both have a lower or a higher median held-out mean RMS error on the
     robust one, and the range of their medians of held-out diverged plants. None when no such pair."""
     strip_robust = lambda o: {x for x in o if not x.startswith(("objective=", "tuning_samples=", "tuning_seed="))}
     options = {p: set(p.split(":", 1)[1].split(",")) for p in dict.fromkeys(r["problem"] for r in rows) if ":" in p}
-    med = lambda r, k: float(r[k]) if r.get(k) not in ("", None, "nan") else None
+    value = lambda r, k: float(r[k]) if r.get(k) not in ("", None, "nan") else None
+    by_solver = lambda p: {r["solver"]: r for r in rows if r["problem"] == p and value(r, HELDOUT_MEAN) is not None}
+    span = lambda v: "n/a" if not v else f"{min(v):g}" if min(v) == max(v) else f"{min(v):g} to {max(v):g}"
     out = []
     for robust, o in options.items():
         if not any(x in ("objective=mean", "objective=worst") for x in o):
@@ -204,24 +208,18 @@ def heldout_sentence(rows, labels, problem_labels):
                         and q - {"heldout=true"} == strip_robust(o)), None)
         if nominal is None:
             continue
-        at = lambda p: {r["solver"]: r for r in rows if r["problem"] == p}
-        rr, rn = at(robust), at(nominal)
-        pairs = [(rr[s], rn[s]) for s in rr if s in rn and med(rr[s], "metric.heldout_mean_rms_error_m_median") is not None
-                 and med(rn[s], "metric.heldout_mean_rms_error_m_median") is not None]
+        rr, rn = by_solver(robust), by_solver(nominal)
+        pairs = [(rr[s], rn[s]) for s in rr if s in rn]
         if not pairs:
             continue
-        key, div = "metric.heldout_mean_rms_error_m_median", "metric.heldout_diverged_median"
-        lower = sum(med(a, key) < med(b, key) for a, b in pairs)
-        higher = sum(med(a, key) > med(b, key) for a, b in pairs)
-        span = lambda v: f"{min(v):g} to {max(v):g}" if min(v) != max(v) else f"{min(v):g}"
-        dr = [med(a, div) for a, _ in pairs if med(a, div) is not None]
-        dn = [med(b, div) for _, b in pairs if med(b, div) is not None]
+        lower = sum(value(a, HELDOUT_MEAN) < value(b, HELDOUT_MEAN) for a, b in pairs)
+        higher = sum(value(a, HELDOUT_MEAN) > value(b, HELDOUT_MEAN) for a, b in pairs)
+        dr = [v for v in (value(a, HELDOUT_DIVERGED) for a, _ in pairs) if v is not None]
+        dn = [v for v in (value(b, HELDOUT_DIVERGED) for _, b in pairs) if v is not None]
         out.append(f"Scored on the held-out plants, the answers of the robust instance `{problem_labels.get(robust, robust)}` "
                    f"had a lower median held-out mean RMS error than those of `{problem_labels.get(nominal, nominal)}` "
                    f"for {lower} of the {len(pairs)} solvers that ran both and a higher one for {higher} (medians "
-                   f"of diverged held-out plants per solver: {span(dr) if dr else 'n/a'} against "
-                   f"{span(dn) if dn else 'n/a'}).")
+                   f"of diverged held-out plants per solver: {span(dr)} against {span(dn)}).")
     return " ".join(out) if out else None
-
 
 main()

@@ -81,14 +81,11 @@ def store_runs(store, trajectory):
     with open(manifest["suite_file"], "rb") as f:
         written = [p["spec"] for p in tomllib.load(f)["problems"]]
     want = {"poly7": {"trajectory=poly7", "bounds=wide"}, "tch": {"stage1=firefly", "stage1_seed=1", "bounds=wide"}}[trajectory]
-    specs = set()
-    for w, resolved in zip(written, manifest["suite"]["problems"]):
-        options = set(w.split(":", 1)[1].split(",")) - {"heldout=true", "trajectory=tch"} if ":" in w else set()
-        if options == want:
-            specs.add(resolved["spec"])
-    if len(specs) != 1:
-        raise SystemExit(f"{store}: {len(specs)} nominal wide-box {trajectory} instances in its suite (need one)")
-    spec = specs.pop()
+    matches = [(w, resolved["spec"]) for w, resolved in zip(written, manifest["suite"]["problems"])
+               if ":" in w and set(w.split(":", 1)[1].split(",")) - {"heldout=true", "trajectory=tch"} == want]
+    if len(matches) != 1:
+        raise SystemExit(f"{store}: {len(matches)} nominal wide-box {trajectory} instances in its suite (need one)")
+    label, spec = matches[0]
     runs = []
     folder = os.path.join(store, "runs")
     for name in sorted(os.listdir(folder)):
@@ -99,7 +96,7 @@ def store_runs(store, trajectory):
                              "feasible": j["feasible"], "run_id": j["run_id"]})
     if not runs:
         raise SystemExit(f"{store}: no run with an answer on {spec.split(',plant.')[0]}")
-    return next(w for w, r in zip(written, manifest["suite"]["problems"]) if r["spec"] == spec), runs
+    return label, runs
 
 
 def main():
@@ -111,12 +108,12 @@ def main():
     command = " ".join(["scripts/wide_box_optimum.py"] +
                        [os.path.basename(exe) if a == exe and os.path.isabs(a) else a for a in sys.argv[1:]])
     scratch = tempfile.mkdtemp(prefix="wide_box_optimum.")  # the stage-1 result the TCH simulations read
-    report = {"command": command, "budget": budget, "seeds": seeds, "trajectories": {}}
     if store:
         report = {"command": command, "store": store, "trajectories": {}}
         source = (f"best feasible answer of the runs in the run store `{store}` (every solver and repetition of its "
                   "suite on the instance)")
     else:
+        report = {"command": command, "budget": budget, "seeds": seeds, "trajectories": {}}
         source = f"best feasible answer of pagmo CMA-ES and Firefly (defaults), seeds 1..{seeds}, {budget} evaluations each"
     md = ["# Where the wide box's optimum lies", "", f"Command: `{command}`", "",
           f"servo.stage2:bounds=wide (Kp in [1, 2000], Kd in [100, 50000], lambda in [1, 3000]); {source}.", ""]
@@ -151,14 +148,16 @@ def main():
         margins = {}
         for label, axes in (("Kp", [0]), ("Kd", [1]), ("lambda", [2]), ("all three", [0, 1, 2])):
             margins[label] = {"up": margin(exe, ref, x, axes, +1), "down": margin(exe, ref, x, axes, -1)}
-        report["trajectories"][trajectory] = {"problem": problem, "runs": runs, "best": best, "f_resimulated": f0,
-                                              "log_position_in_box": position, "local": local, "margins": margins}
-        md += [f"## {trajectory}", "", f"Problem `{problem}`.", "",
-               f"| solver | {'repetition' if store else 'seed'} | f [m] | Kp | Kd | lambda |",
-               "|---|---|---|---|---|---|"]
+        # From a store, the ten best runs (the store holds the others); from solving, every run.
         shown = sorted(runs, key=lambda r: (not r["feasible"], r["f"]))[:10] if store else runs
+        feasible = sum(r["feasible"] for r in runs)
+        report["trajectories"][trajectory] = {"problem": problem, "runs_with_answer": len(runs), "feasible": feasible,
+                                              "runs": shown, "best": best, "f_resimulated": f0,
+                                              "log_position_in_box": position, "local": local, "margins": margins}
+        md += [f"## {trajectory}", "", f"Problem `{problem}`.", ""]
         if store:
-            md[-2:-2] = [f"{len(runs)} runs with an answer, {sum(r['feasible'] for r in runs)} of them feasible; the ten best:", ""]
+            md += [f"{len(runs)} runs with an answer, {feasible} of them feasible; the ten best:", ""]
+        md += [f"| solver | {'repetition' if store else 'seed'} | f [m] | Kp | Kd | lambda |", "|---|---|---|---|---|---|"]
         for r in shown:
             md.append(f"| `{r['solver']}` | {r['seed']} | {r['f']:.5e}{'' if r['feasible'] else ' (infeasible)'} | "
                       f"{r['x'][0]:.4g} | {r['x'][1]:.5g} | {r['x'][2]:.4g} |")

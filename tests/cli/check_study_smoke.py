@@ -9,10 +9,10 @@ independent simulations, never against numbers the runner printed:
   (at least 20); runs.csv has one row per problem x solver pair the file lists;
 - every run with a best point carries the held-out score (heldout_* metrics, finite, nominal <= worst,
   mean <= worst);
-- every feasible wide-box poly7 answer with f < 1 mm (noisy instance included) re-simulated with RK4
+- every feasible wide-box answer with f < 1 mm (poly7, TCH and the noisy instance) re-simulated with RK4
   at a fixed 1e-5 s step has an RMS error within 1e-3 (relative) of the f the run reported: no solver
-  may exploit integration error (answers with errors of centimetres can be saturated, chattering
-  loops where no integration meets 1e-3: docs/servo-model.md, "Measured accuracy");
+  may exploit integration error (check_study_answers.py, the same check of the committed study, run on
+  this store; at least 10 answers);
 - a robust run's held-out score equals `tunebench robustness` at its answer;
 - `scripts/headline_table.py --findings` on the store's report: its counts (problems where the best
   population method's success rate at 1.01 f* is above, equal to or below the best gradient solver's;
@@ -94,7 +94,6 @@ def main():
         expected += len(p.get("solvers", study["solvers"]))
     check(len(rows) == expected, f"runs.csv has {len(rows)} rows, the suite lists {expected} pairs")
 
-    wide_checked = 0
     for row in rows:
         run = json.load(open(os.path.join(store, "runs", row["run_id"] + ".json")))
         spec, solver = run["problem"], run["solver"]
@@ -107,22 +106,6 @@ def main():
             if ok:
                 check(h[0] <= h[2] and h[1] <= h[2], f"{spec} / {solver}: held-out nominal/mean above worst: {h}")
         gains = ",".join(repr(v) for v in run["x"])
-        if "bounds=wide" in spec and "trajectory=poly7" in spec and "objective=mean" not in spec and run["feasible"] \
-                and run["f"] < 1e-3:
-            cmd = [tunebench, "simulate", "--trajectory", "poly7", "--gains", gains, "--json",
-                   "--set", "sim.scheme=rk4", "--set", "sim.max_step=1e-5"]
-            for key in ("sensor.quantum", "sensor.noise_y", "sensor.noise_p", "sensor.noise_seed"):
-                for item in spec.split(":", 1)[1].split(","):
-                    if item.startswith(key + "="):
-                        cmd += ["--set", item]
-            s = subprocess.run(cmd, capture_output=True, text=True)
-            check(s.returncode == 0, f"{' '.join(cmd)}: exit {s.returncode} {s.stderr[-500:]}")
-            if s.returncode == 0:
-                fine = json.loads(s.stdout)["rms_error_m"]
-                rel = abs(fine - run["f"]) / fine
-                check(rel <= 1e-3, f"{spec} / {solver}: reported f {run['f']!r}, RK4 at 1e-5 s gives {fine!r} "
-                                   f"({rel:.2e} relative)")
-                wide_checked += 1
         if "objective=mean" in spec and run["x"]:
             s = subprocess.run([tunebench, "robustness", "--trajectory", "poly7", "--gains", gains, "--json"],
                                capture_output=True, text=True)
@@ -132,6 +115,15 @@ def main():
                 for key, name in (("nominal_m", "heldout_nominal_rms_error_m"), ("mean_m", "heldout_mean_rms_error_m"),
                                   ("worst_m", "heldout_worst_rms_error_m"), ("diverged", "heldout_diverged")):
                     check(j[key] == m[name], f"{spec} / {solver}: {name} {m[name]!r} != robustness {key} {j[key]!r}")
+    # The re-simulation check of the committed study, on this store: with one repetition it re-simulates
+    # every solver's answer on every wide-box instance.
+    answers = subprocess.run(["/usr/bin/python3", os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                                               "check_study_answers.py"),
+                              tunebench, store, os.path.join(work, "answers")], capture_output=True, text=True)
+    check(answers.returncode == 0, f"check_study_answers.py exit {answers.returncode}:\n{answers.stdout[-3000:]}"
+                                   f"{answers.stderr[-1000:]}")
+    m = re.search(r"^ok: (\d+) answers re-simulated$", answers.stdout, re.M)
+    wide_checked = int(m.group(1)) if m else 0
     check(wide_checked >= 10, f"only {wide_checked} wide-box answers were re-simulated")
     check_findings(tunebench, study_path, store, os.path.join(work, "report"), rows)
     print(f"study smoke: {len(rows)} runs, {wide_checked} wide-box answers re-simulated with RK4 at 1e-5 s")
@@ -195,13 +187,18 @@ def check_findings(tunebench, study_path, store, report, rows):
     check_heldout_sentence(text, study_path, store, by_problem)
 
 
-def check_heldout_sentence(text, study_path, store, by_problem):
-    """--findings' third sentence: robust (objective=mean) against nominal wide-box poly7 tuning, per solver
-    that has a feasible run on both, by held-out mean RMS error (one repetition: the median is the run's)."""
+def canonical_specs(study_path, store):
+    """The suite file's spelling of each problem -> its canonical spec in the store (by their order)."""
     with open(study_path, "rb") as f:
         written = [p["spec"] for p in tomllib.load(f)["problems"]]
     resolved = [p["spec"] for p in json.load(open(os.path.join(store, "manifest.json")))["suite"]["problems"]]
-    canonical = dict(zip(written, resolved))
+    return dict(zip(written, resolved))
+
+
+def check_heldout_sentence(text, study_path, store, by_problem):
+    """--findings' third sentence: robust (objective=mean) against nominal wide-box poly7 tuning, per solver
+    that has a feasible run on both, by held-out mean RMS error (one repetition: the median is the run's)."""
+    canonical = canonical_specs(study_path, store)
     robust = canonical["servo.stage2:trajectory=poly7,bounds=wide,objective=mean,tuning_samples=4"]
     nominal = canonical["servo.stage2:trajectory=poly7,bounds=wide,heldout=true"]
     value = lambda rs: {x["solver"]: float(x["metric.heldout_mean_rms_error_m"]) for x in rs
@@ -221,10 +218,7 @@ def check_heldout_column(script, study_path, store, report, by_problem):
     check(r.returncode == 0, f"headline_table.py exit {r.returncode}: {r.stderr[-2000:]}")
     if r.returncode != 0:
         return
-    with open(study_path, "rb") as f:
-        written = [p["spec"] for p in tomllib.load(f)["problems"]]
-    resolved = [p["spec"] for p in json.load(open(os.path.join(store, "manifest.json")))["suite"]["problems"]]
-    canonical = dict(zip(written, resolved))
+    canonical = canonical_specs(study_path, store)
     sections, current = {}, None
     for line in r.stdout.splitlines():
         m = re.match(r"^`([^`]+)` \(\d+ options", line)
