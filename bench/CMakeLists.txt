@@ -9,6 +9,7 @@ add_library(tunebench_cli
   cmd_paper.cpp
   cmd_simulate.cpp
   cmd_solve.cpp
+  cmd_verify.cpp
   number_list.cpp
   interrupt.cpp
   cli_main.cpp

@@ -168,6 +168,16 @@ int tb::cli_main(int argc, char** argv) {
       "--plots", report_args.plots,
       "also draw the figures (PNG and SVG) with scripts/plot_report.py through /usr/bin/python3 + matplotlib");
 
+  VerifyArgs verify_args;
+  auto* verify = app.add_subcommand(
+      "verify", "Re-simulate every answer of a run store with a fixed fine step and compare (docs/servo-model.md)");
+  verify->add_option("dir", verify_args.dir, "the run store folder (tunebench run --out)")->required();
+  verify->add_option("--out", verify_args.out, "output folder for verify.csv and verify.md (default: DIR/verify)");
+  verify->add_option("--step", verify_args.step_s, "step of the reference RK4 integration [s], in (0, 1e-4]")
+      ->capture_default_str();
+  verify->add_option("--threads", verify_args.threads, "worker threads, 1..1024 (results do not depend on it)")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -237,6 +247,11 @@ int tb::cli_main(int argc, char** argv) {
       report_args.command_line = "tunebench";
       for (int i = 1; i < argc; ++i) report_args.command_line += std::string(" ") + argv[i];
       status = run_report(report_args);
+    }
+    if (*verify) {
+      verify_args.command_line = "tunebench";
+      for (int i = 1; i < argc; ++i) verify_args.command_line += std::string(" ") + argv[i];
+      status = run_verify(verify_args);
     }
     if (*evaluate) status = run_evaluate(eval_args);
     if (*simulate) status = run_simulate(sim_args);

@@ -74,6 +74,7 @@ int run_evaluate(const EvaluateArgs& args) {
   j["failed"] = rec.eval.failed;
   if (rec.eval.failed || rec.eval.diverged) j["failure_reason"] = rec.eval.failure_reason;
   j["diverged"] = rec.eval.diverged;
+  j["unresolved"] = rec.eval.unresolved;
   std::vector<nlohmann::json> eq, ineq;
   for (std::size_t i = 0; i < rec.eval.c.size(); ++i) (i < info.n_eq ? eq : ineq).push_back(number(rec.eval.c[i]));
   j["equalities"] = eq;      // h(x) = 0

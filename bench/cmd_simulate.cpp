@@ -226,7 +226,13 @@ int run_simulate(const SimulateArgs& args) {
     std::printf("p1           [%.6g, %.6g] Pa\np2           [%.6g, %.6g] Pa\n", r.p1_min_Pa, r.p1_max_Pa, r.p2_min_Pa,
                 r.p2_max_Pa);
     std::printf("integration  %s, %d substeps per period (%d run%s, last change %.2g%s)\n", r.options.scheme.c_str(),
-                r.substeps, r.runs, r.runs == 1 ? "" : "s", r.refinement_change, r.converged ? "" : ", NOT converged");
+                r.substeps, r.runs, r.runs == 1 ? "" : "s", r.failed ? r.failure_time_change_s : r.refinement_change,
+                r.failed ? " s" : "");
+    if (r.unresolved) {
+      std::printf("UNRESOLVED   the last two runs of the refinement still disagree at %d substeps per period (sim.max_substeps):\n"
+                  "             the verdict, failure time or metrics may be off by more than sim.rtol / sim.ttol\n",
+                  r.substeps);
+    }
     std::printf("sim time     %.3f ms\n", 1e3 * r.sim_seconds);
   }
   if (csv_error) throw *csv_error;

@@ -151,4 +151,14 @@ struct ReportArgs {
 };
 int run_report(const ReportArgs& args);
 
+/// `tunebench verify DIR`: every stored answer re-simulated with a fixed fine step (bench/cmd_verify.cpp).
+struct VerifyArgs {
+  std::string dir;           ///< the run store
+  std::string out;           ///< output folder; empty: DIR/verify
+  double step_s = 1e-6;      ///< step of the reference RK4 integration [s]
+  int threads = 1;           ///< worker threads (results do not depend on it)
+  std::string command_line;  ///< written into verify.md
+};
+int run_verify(const VerifyArgs& args);
+
 }  // namespace tb::cli

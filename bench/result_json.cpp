@@ -42,6 +42,7 @@ nlohmann::json result_to_json(const Result& r, std::uint64_t campaign_seed) {
   j["evaluation_equivalents"] = r.evaluation_equivalents;
   j["failed_evaluations"] = r.failed_evaluations;
   j["diverged_evaluations"] = r.diverged_evaluations;
+  j["unresolved_evaluations"] = r.unresolved_evaluations;
   j["iterations"] = r.iterations;
   j["constraint_handling"] = r.constraint_handling;
   j["wall_seconds"] = r.wall_seconds;

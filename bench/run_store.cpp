@@ -44,6 +44,7 @@ const std::vector<std::pair<std::string, std::string>>& scalar_columns() {
       {"constraint_evaluations", "constraint_evaluations"},
       {"failed_evaluations", "failed_evaluations"},
       {"diverged_evaluations", "diverged_evaluations"},
+      {"unresolved_evaluations", "unresolved_evaluations"},
       {"iterations", "iterations"},
       {"wall_seconds", "wall_seconds"},
   };

@@ -175,6 +175,7 @@ void prepare_evaluation(const ProblemInfo& in, Evaluation& e) {
   e.metrics.clear();
   e.failed = false;
   e.diverged = false;
+  e.unresolved = false;
   e.failure_reason.clear();
 }
 
@@ -236,6 +237,7 @@ void Problem::finish(EvalRecord& rec, Pass pass, std::span<const double> r) {
     }
   }
   if (rec.eval.diverged) ++diverged_evaluations_;
+  if (rec.eval.unresolved) ++unresolved_evaluations_;
   if (rec.eval.failed) {
     ++failed_evaluations_;
     rec.violation = std::numeric_limits<double>::infinity();
@@ -243,7 +245,7 @@ void Problem::finish(EvalRecord& rec, Pass pass, std::span<const double> r) {
     return;
   }
   rec.violation = constraint_violation(in, rec.eval);
-  rec.feasible = rec.violation <= in.feasibility_tol;
+  rec.feasible = rec.violation <= in.feasibility_tol && !rec.eval.unresolved;
 
   if (!has_best_ || better(rec, best_)) {
     best_ = rec;

@@ -66,6 +66,11 @@ class AnyModel {
 
   /// The model's final metrics at x (HasFinalMetrics; empty when it has none).
   std::vector<double> final_metrics(std::span<const double> x) const { return impl_->final_metrics(x); }
+  /// final_metrics() of n points (xs row-major): the model's final_metrics_batch when it has one
+  /// (HasFinalMetricsBatch), else point by point; the same values either way.
+  std::vector<std::vector<double>> final_metrics_batch(std::span<const double> xs) const {
+    return impl_->final_metrics_batch(xs);
+  }
 
   /// Validates the model's ProblemInfo (bounds finite, ordered, sizes consistent). Throws InputError.
   static void validate_info(const ProblemInfo& info);
@@ -86,6 +91,7 @@ class AnyModel {
     virtual bool has_batch() const = 0;
     virtual void evaluate_batch(std::span<const double> xs, std::span<Evaluation> outs) const = 0;
     virtual std::vector<double> final_metrics(std::span<const double> x) const = 0;
+    virtual std::vector<std::vector<double>> final_metrics_batch(std::span<const double> xs) const = 0;
     ProblemInfo info_;
   };
   template <class M>
@@ -130,6 +136,16 @@ class AnyModel {
         return {};
       }
     }
+    std::vector<std::vector<double>> final_metrics_batch(std::span<const double> xs) const override {
+      if constexpr (HasFinalMetricsBatch<M>) {
+        return model.final_metrics_batch(xs);
+      } else {
+        const std::size_t d = info_.dim();
+        std::vector<std::vector<double>> out;
+        for (std::size_t i = 0; d > 0 && i < xs.size() / d; ++i) out.push_back(final_metrics(xs.subspan(i * d, d)));
+        return out;
+      }
+    }
     M model;
   };
   std::shared_ptr<const Concept> impl_;
@@ -169,7 +185,7 @@ struct EvalRecord {
   std::vector<double> x;
   Evaluation eval;
   double violation = 0.0;  ///< constraint_violation(info, eval)
-  bool feasible = false;   ///< violation <= info.feasibility_tol and not failed
+  bool feasible = false;   ///< violation <= info.feasibility_tol, not failed and not unresolved
   std::int64_t index = 0;  ///< 1-based evaluation number
 };
 
@@ -287,6 +303,9 @@ class Problem {
   std::int64_t failed_evaluations() const { return failed_evaluations_; }
   /// Evaluations whose simulation diverged (Evaluation::diverged; not counted as failed).
   std::int64_t diverged_evaluations() const { return diverged_evaluations_; }
+  /// Evaluations whose simulation could not be resolved to its accuracy targets (Evaluation::unresolved;
+  /// never feasible).
+  std::int64_t unresolved_evaluations() const { return unresolved_evaluations_; }
   /// Wall time since start() (or the first evaluation) [s]; 0 before.
   double elapsed_seconds() const;
   /// Best evaluated point so far (feasibility first); has_best() is false until one non-failed
@@ -329,6 +348,7 @@ class Problem {
   std::int64_t finite_difference_gradients_ = 0;
   std::int64_t failed_evaluations_ = 0;
   std::int64_t diverged_evaluations_ = 0;
+  std::int64_t unresolved_evaluations_ = 0;
   bool has_best_ = false;
   bool target_hit_ = false;
   EvalRecord best_;

@@ -85,6 +85,9 @@ struct Evaluation {
   std::vector<double> metrics;
   bool failed = false;
   bool diverged = false;       ///< the simulation behind this point diverged (data, counted on its own)
+  /// The simulation behind this point could not be resolved to its accuracy targets (its verdict or
+  /// metrics may be off): counted on its own, and never feasible whatever c says.
+  bool unresolved = false;
   std::string failure_reason;  ///< why it failed or diverged (empty otherwise)
 };
 
@@ -140,6 +143,13 @@ concept HasBatch = requires(const M& m, std::span<const double> xs, std::span<Ev
 template <class M>
 concept HasFinalMetrics = requires(const M& m, std::span<const double> x) {
   { m.final_metrics(x) } -> std::convertible_to<std::vector<double>>;
+};
+
+/// The final metrics of n points at once (xs row-major, n x dim): entry i equals final_metrics() of
+/// point i bit for bit (a model that simulates can share SIMD lanes among the points).
+template <class M>
+concept HasFinalMetricsBatch = requires(const M& m, std::span<const double> xs) {
+  { m.final_metrics_batch(xs) } -> std::convertible_to<std::vector<std::vector<double>>>;
 };
 
 }  // namespace tb

@@ -82,6 +82,7 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
   r.evaluation_equivalents = problem.evaluation_equivalents();
   r.failed_evaluations = problem.failed_evaluations();
   r.diverged_evaluations = problem.diverged_evaluations();
+  r.unresolved_evaluations = problem.unresolved_evaluations();
   r.trace = problem.trace();
   r.generations = problem.generations();
   if (problem.has_best()) {

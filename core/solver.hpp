@@ -96,6 +96,7 @@ struct Result {
   double evaluation_equivalents = 0.0;
   std::int64_t failed_evaluations = 0;    ///< evaluations with no usable value (bug, bad input)
   std::int64_t diverged_evaluations = 0;  ///< evaluations whose simulation diverged (ranked, not failed)
+  std::int64_t unresolved_evaluations = 0;  ///< evaluations whose simulation missed its accuracy targets (never feasible)
   std::int64_t iterations = 0;
   double wall_seconds = 0.0;
   std::vector<TracePoint> trace;

@@ -51,12 +51,21 @@ struct LoopSettings {
   const SensorErrors* sensors = nullptr;
 };
 
-/// Work statistics of one run.
+/// Time before a failure that the failure margins leave out [s]: the descent into the failing
+/// oscillation trough (docs/servo-model.md, section 4, "Verdicts").
+inline constexpr double kFailureWindow_s = 2e-3;
+
+/// Work statistics of one run, and how close it came to the failure bounds.
 struct LoopStats {
   std::int64_t periods = 0;           ///< periods integrated
   std::int64_t substeps = 0;          ///< substeps taken
   std::int64_t stressed_periods = 0;  ///< periods with an error estimate above tol (tol > 0 only)
   double max_estimate = 0.0;          ///< largest error-estimate norm of a substep (1 = tol)
+  /// Smallest distance of a chamber pressure to [0, 2 ps] over every substep [Pa], and of the position
+  /// to [0, L] [m]; for a run that failed, over the substeps before the kFailureWindow_s that precede
+  /// the failing period (infinite when there were none).
+  double margin_p_Pa = HUGE_VAL;
+  double margin_y_m = HUGE_VAL;
 };
 
 /// What ended a run early.
@@ -146,8 +155,11 @@ class PeriodIntegrator {
   /// auxiliaries of f at the start. Returns the lanes whose state failed the range check after some
   /// substep (pf[j] says which and why); a lane's error estimates count up to its failing substep, as
   /// if it ran alone, and stats[j] counts the lane's own work.
+  /// margin_p and margin_y receive each lane's smallest distance to the pressure and position bounds
+  /// over the period's substeps before its failure (+inf where there were none).
   template <class T>
-  MaskOf<T> period(X<T>& x, const T& s, Aux<T>& a0, const MaskOf<T>& alive, LoopStats* stats, PeriodFailure* pf) const {
+  MaskOf<T> period(X<T>& x, const T& s, Aux<T>& a0, const MaskOf<T>& alive, LoopStats* stats, PeriodFailure* pf,
+                   LanesOf<T>& margin_p, LanesOf<T>& margin_y) const {
     using Tr = ScalarTraits<T>;
     using L = LanesOf<T>;
     using M = MaskOf<T>;
@@ -158,11 +170,21 @@ class PeriodIntegrator {
     Aux<T> tmp;
     L emax(0.0);
     M failed(false);
+    margin_p = L(HUGE_VAL);
+    margin_y = L(HUGE_VAL);
     for (int i = 0; i < s_.m; ++i) {
       const L e = stepper_.step(x, s, i == 0 ? a0 : tmp, w);
       const M live = alive && !failed;
       if (estimate) emax = select(live, max_of(emax, e), emax);
       const M newly = live && !state_ok(x, k_.L, pmax);
+      {
+        const L y = lanes_of(x.y), p1 = lanes_of(x.p1), p2 = lanes_of(x.p2);
+        const L dp = min_of(min_of(p1, L(pmax - p1)), min_of(p2, L(pmax - p2)));
+        const L dy = min_of(y, L(k_.L - y));
+        const M keep = live && !newly;
+        margin_p = select(keep, min_of(margin_p, dp), margin_p);
+        margin_y = select(keep, min_of(margin_y, dy), margin_y);
+      }
       if (Tr::any(newly)) {
         for (int j = 0; j < W; ++j) {
           if (!Tr::lane_mask(newly, j)) continue;
@@ -215,6 +237,12 @@ void run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, const Gai
   X<T> x = x0;
   const double pmax = 2.0 * kern.ps;
   M alive = state_ok(x, kern.L, pmax);
+  // Per-period margins of the last periods (ring), and the minimum over the periods before them: a
+  // failing lane's margins leave out its failing period and the kFailureWindow_s before it.
+  using L = LanesOf<T>;
+  const int window = 1 + static_cast<int>(std::ceil(kFailureWindow_s / ls.Ts - 1e-9));
+  std::vector<L> ring_p(static_cast<std::size_t>(window), L(HUGE_VAL)), ring_y(ring_p);
+  L settled_p(HUGE_VAL), settled_y(HUGE_VAL);
   for (int j = 0; j < W; ++j) {
     if (Tr::lane_mask(alive, j)) continue;
     const X<double> xj = lane_state(x, j);
@@ -259,7 +287,13 @@ void run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, const Gai
     Aux<T> a0;
     M failed(false);
     if (k < ls.N) {
-      failed = integ.period(x, s, a0, on, stats, pf);
+      L mp, my;
+      failed = integ.period(x, s, a0, on, stats, pf, mp, my);
+      const auto slot = static_cast<std::size_t>(k % window);
+      settled_p = min_of(settled_p, ring_p[slot]);
+      settled_y = min_of(settled_y, ring_y[slot]);
+      ring_p[slot] = mp;
+      ring_y[slot] = my;
     } else {
       X<T> d;
       kern.eval(x, s, d, a0);  // flows at the last sample
@@ -273,6 +307,8 @@ void run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, const Gai
     if (Tr::any(failed)) {
       for (int j = 0; j < W; ++j) {
         if (!Tr::lane_mask(failed, j)) continue;
+        stats[j].margin_p_Pa = ScalarTraits<L>::lane(settled_p, j);
+        stats[j].margin_y_m = ScalarTraits<L>::lane(settled_y, j);
         LoopFailure& fj = fail[j];
         fj.failed = true;
         fj.time_s = t + (pf[j].substep + 1) * integ.step_s();
@@ -285,6 +321,16 @@ void run_closed_loop(const Kernel& kern, const ControllerParams& ctrl, const Gai
       alive = alive && !failed;
       if (!Tr::any(alive)) break;
     }
+  }
+  L all_p = settled_p, all_y = settled_y;
+  for (std::size_t i = 0; i < ring_p.size(); ++i) {
+    all_p = min_of(all_p, ring_p[i]);
+    all_y = min_of(all_y, ring_y[i]);
+  }
+  for (int j = 0; j < W; ++j) {
+    if (fail[j].failed) continue;
+    stats[j].margin_p_Pa = ScalarTraits<L>::lane(all_p, j);
+    stats[j].margin_y_m = ScalarTraits<L>::lane(all_y, j);
   }
 }
 

@@ -57,12 +57,12 @@ static_assert(sizeof(ControllerParams) == 15 * sizeof(double), "ControllerParams
 bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 bool same_options(const SimOptions& a, const SimOptions& b) {
-  return a.scheme == b.scheme && same_bits(a.tol, b.tol) && same_bits(a.check, b.check) &&
+  return a.scheme == b.scheme && same_bits(a.tol, b.tol) && same_bits(a.rtol, b.rtol) && same_bits(a.ttol_s, b.ttol_s) &&
          same_bits(a.min_damping, b.min_damping) && same_bits(a.max_step_s, b.max_step_s) &&
          a.max_substeps == b.max_substeps && a.record_series == b.record_series;
 }
-// The scheme, four doubles, then max_substeps and record_series in one 8-byte word.
-static_assert(sizeof(SimOptions) == sizeof(std::string) + 5 * sizeof(double),
+// The scheme, five doubles, then max_substeps and record_series in one 8-byte word.
+static_assert(sizeof(SimOptions) == sizeof(std::string) + 6 * sizeof(double),
               "SimOptions changed: compare its new fields in same_options");
 
 }  // namespace
@@ -291,24 +291,27 @@ void LanePool::run_pack(const std::vector<Job>& pack) {
       const std::size_t i = job.i;
       const detail::RunPlan& plan = req.plan;
       bool more = false;
+      int next_m = std::min(2 * job.m, plan.m_max);
       if (first) {
         req.out[i] = std::move(lane_res[j]);
         req.stats[i] = lane_stats[j];
         req.captures[i] = lane_cap[j];
         if (detail::needs_check(*req.plant, *req.ctrl, req.gains[i], *req.ref, plan, req.stats[i], req.captures[i],
                                 req.out[i])) {
-          req.out[i].converged = false;
+          req.out[i].unresolved = true;
           req.prev[i] = req.out[i];
           more = plan.ls.m < plan.m_max;
+          next_m = detail::first_refinement(plan, req.stats[i]);
         }
       } else {
         req.stats[i] = lane_stats[j];
         more =
-            !detail::accept_refinement(*req.options, req.out[i], req.prev[i], std::move(lane_res[j]), req.stats[i]) &&
+            !detail::accept_refinement(*req.options, plan.m_max, req.out[i], req.prev[i], std::move(lane_res[j]),
+                                       req.stats[i]) &&
             job.m < plan.m_max;
       }
       if (more) {
-        follow.push_back(Job{&req, i, std::min(2 * job.m, plan.m_max), false, nullptr});
+        follow.push_back(Job{&req, i, next_m, false, nullptr});
       } else {
         done.push_back(&req);
       }

@@ -76,8 +76,12 @@ nlohmann::json to_json(const SimResult& r) {
                       {"substeps_total", r.substeps_total},
                       {"stressed_periods", r.stressed_periods},
                       {"refinement_change", num(r.refinement_change)},
+                      {"failure_time_change_s", num(r.failure_time_change_s)},
                       {"loop_mode_modulus", num(r.loop_mode_modulus)},
-                      {"converged", r.converged}};
+                      {"margin_p_Pa", num(r.margin_p_Pa)},
+                      {"margin_y_m", num(r.margin_y_m)},
+                      {"earliest_failure_s", r.earliest_failure_s ? num(*r.earliest_failure_s) : nlohmann::json(nullptr)},
+                      {"unresolved", r.unresolved}};
   j["settings"] = settings_json(r);
   return j;
 }

@@ -14,7 +14,7 @@
 
 namespace tb::servo {
 
-void SimOptions::bind(tb::OptionBinder& b, const std::string& prefix) {
+void SimOptions::bind(tb::OptionBinder& b, const std::string& prefix, const char* rtol_auto_doc) {
   b.add_choice(prefix + "scheme", scheme, {"ros4", "ros3", "rk4"},
                "plant integrator: ros4 (L-stable 4th-order Rosenbrock, default), ros3 (L-stable 3rd-order "
                "Rosenbrock) or rk4 (explicit reference, fixed substeps, needs max_step < 1.9e-4 s)");
@@ -22,8 +22,14 @@ void SimOptions::bind(tb::OptionBinder& b, const std::string& prefix) {
         "tolerance of the embedded error estimate per substep; above it the run is checked against finer ones "
         "(0 = fixed substeps of max_step, no check; rk4: always fixed)",
         {.min = 0.0, .max = 1.0});
-  b.add(prefix + "check", check, "relative agreement of every metric between successive refinements",
-        {.min = 1e-12, .max = 1.0});
+  const std::string rtol_doc =
+      "relative accuracy target of every metric (error control: refinement until the estimated error is within it)";
+  if (rtol_auto_doc) {
+    b.add(prefix + "rtol", rtol, rtol_doc + "; " + rtol_auto_doc, {.min = 0.0, .max = 1.0});
+  } else {
+    b.add(prefix + "rtol", rtol, rtol_doc, {.min = 1e-12, .max = 1.0});
+  }
+  b.add(prefix + "ttol", ttol_s, "accuracy target of the failure time of a diverging run [s]", {.min = 1e-9, .max = 1e3});
   b.add(prefix + "min_damping", min_damping,
         "least decay per controller period of the loop's oscillatory modes (linearized at the peak-speed samples) "
         "below which a run is checked against finer ones (0 = no such check)",
@@ -53,11 +59,8 @@ double relative_change(double a, double b) {
   return scale > 0.0 ? std::fabs(a - b) / scale : 0.0;
 }
 
-// The largest relative change between two runs of the same cycle: over every metric when both ran to
-// the end; over the failure time (relative to T) when both failed; 1 when only one failed.
-double change_between(const SimResult& a, const SimResult& b) {
-  if (a.failed != b.failed) return 1.0;
-  if (a.failed) return std::fabs(*a.failure_time_s - *b.failure_time_s) / std::max(a.duration_s, 1e-300);
+// The largest relative change of a metric between two runs of the same cycle that both completed.
+double metric_change(const SimResult& a, const SimResult& b) {
   const double pairs[][2] = {{a.max_error_m, b.max_error_m},
                              {a.rms_error_m, b.rms_error_m},
                              {a.rms_u_V, b.rms_u_V},
@@ -71,6 +74,41 @@ double change_between(const SimResult& a, const SimResult& b) {
   double worst = 0.0;
   for (const auto& p : pairs) worst = std::max(worst, relative_change(p[0], p[1]));
   return worst;
+}
+
+// The finer run's margin to a failure bound is resolved when it exceeds twice its change from the
+// coarser run: then no bound crossing can hide between the substeps of the true solution where both
+// runs saw none. An infinite margin (no substep to judge) is resolved only when both are infinite.
+bool margin_resolved(double coarse, double fine) {
+  if (std::isinf(fine) && std::isinf(coarse)) return true;
+  return fine > 2.0 * std::fabs(coarse - fine);
+}
+
+bool margins_resolved(const SimResult& coarse, const SimResult& fine) {
+  return margin_resolved(coarse.margin_p_Pa, fine.margin_p_Pa) && margin_resolved(coarse.margin_y_m, fine.margin_y_m);
+}
+
+// The largest relative change of the running metrics (RMS and peak error, RMS and peak command) of two
+// diverging runs at the last checkpoint that both reached kFailureWindow_s before their failing
+// periods: the part of the cycle both simulated before they left the physical range (0 when there is
+// no such checkpoint).
+double common_part_change(const SimResult& a, const SimResult& b) {
+  const auto window = static_cast<std::int64_t>(std::ceil(detail::kFailureWindow_s / a.controller.Ts - 1e-9));
+  const std::int64_t last = std::min(a.samples_done, b.samples_done) - 1 - window;
+  const MetricCheckpoint* ca = nullptr;
+  for (auto it = a.checkpoints.rbegin(); it != a.checkpoints.rend() && !ca; ++it) {
+    if (it->k <= last) ca = &*it;
+  }
+  if (!ca) return 0.0;
+  const MetricCheckpoint* cb = nullptr;
+  for (const MetricCheckpoint& c : b.checkpoints) {
+    if (c.k == ca->k) cb = &c;
+  }
+  if (!cb) return 0.0;
+  const double n = static_cast<double>(ca->k + 1);
+  return std::max({relative_change(std::sqrt(ca->sse_m2 / n), std::sqrt(cb->sse_m2 / n)),
+                   relative_change(std::sqrt(ca->ssu_V2 / n), std::sqrt(cb->ssu_V2 / n)),
+                   relative_change(ca->max_abs_e_m, cb->max_abs_e_m), relative_change(ca->max_abs_u_V, cb->max_abs_u_V)});
 }
 
 }  // namespace
@@ -153,8 +191,11 @@ RunPlan plan_run(const PlantParams& plant, const ControllerParams& ctrl, const G
   if (!(std::isfinite(options.tol) && options.tol >= 0.0)) {
     return fail_setup("sim.tol must be finite and >= 0, got " + fmt_g(options.tol));
   }
-  if (!(std::isfinite(options.check) && options.check > 0.0)) {
-    return fail_setup("sim.check must be finite and > 0, got " + fmt_g(options.check));
+  if (!(std::isfinite(options.rtol) && options.rtol > 0.0)) {
+    return fail_setup("sim.rtol must be finite and > 0, got " + fmt_g(options.rtol));
+  }
+  if (!(std::isfinite(options.ttol_s) && options.ttol_s > 0.0)) {
+    return fail_setup("sim.ttol must be finite and > 0, got " + fmt_g(options.ttol_s));
   }
   // rk4 has no error estimate: it always takes fixed substeps of max_step (tol is ignored).
   const double tol = *scheme == Scheme::rk4 ? 0.0 : options.tol;
@@ -171,11 +212,18 @@ RunPlan plan_run(const PlantParams& plant, const ControllerParams& ctrl, const G
                       std::to_string(kMaxStepsPerPeriod));
   }
   const int m_min = std::max(1, static_cast<int>(steps_d));
-  const int m_max = tol > 0.0 ? std::max(m_min, std::min(options.max_substeps, kMaxStepsPerPeriod)) : m_min;
-  if (static_cast<double>(N) * m_max > kMaxRunSubsteps) {
-    return fail_setup(fmt_g(static_cast<double>(N) * m_max) + " integration substeps in one run (" + std::to_string(N) +
-                      " periods x " + std::to_string(m_max) + " substeps) is more than the limit of " +
-                      fmt_g(kMaxRunSubsteps) + "; raise sim.max_step or lower sim.max_substeps");
+  if (static_cast<double>(N) * m_min > kMaxRunSubsteps) {
+    return fail_setup(fmt_g(static_cast<double>(N) * m_min) + " integration substeps in one run (" + std::to_string(N) +
+                      " periods x " + std::to_string(m_min) + " substeps) is more than the limit of " +
+                      fmt_g(kMaxRunSubsteps) + "; raise sim.max_step");
+  }
+  // The refinement stops at max_substeps, and at the run length limit (a long cycle is then unresolved
+  // sooner rather than running for minutes).
+  int m_max = m_min;
+  if (tol > 0.0) {
+    const double by_length = N > 0 ? std::floor(kMaxRunSubsteps / static_cast<double>(N)) : kMaxStepsPerPeriod;
+    m_max = std::max(m_min, static_cast<int>(std::min<double>({static_cast<double>(options.max_substeps),
+                                                                static_cast<double>(kMaxStepsPerPeriod), by_length})));
   }
   const double h = Ts / m_min;
   if (*scheme == Scheme::rk4) {
@@ -231,8 +279,13 @@ bool needs_check(const PlantParams& plant, const ControllerParams& ctrl, const G
   res.runs = 1;
   res.substeps_total = first.substeps;
   res.stressed_periods = first.stressed_periods;
+  if (res.failed) res.earliest_failure_s = res.failure_time_s;
   if (!(plan.ls.tol > 0.0)) return false;
   if (first.stressed_periods > 0 || res.failed) return true;
+  // Close to a failure bound: between the substeps of one run the state may have crossed it.
+  if (res.margin_p_Pa < kCheckMarginFraction * 2.0 * plant.ps || res.margin_y_m < kCheckMarginFraction * plant.L) {
+    return true;
+  }
   if (!(plan.min_damping > 0.0)) return false;
   const Kernel kern(plant);
   for (int i = 0; i < 2; ++i) {
@@ -244,19 +297,56 @@ bool needs_check(const PlantParams& plant, const ControllerParams& ctrl, const G
   return res.loop_mode_modulus > 1.0 - plan.min_damping;
 }
 
-bool accept_refinement(const SimOptions& options, SimResult& res, SimResult& prev, SimResult&& next,
+int first_refinement(const RunPlan& plan, const LoopStats& first) {
+  const int m0 = plan.ls.m;
+  const int q = plan.ls.scheme == StepScheme::ros3 ? Ros3Coeffs::estimate_order : Ros4Coeffs::estimate_order;
+  const double wanted = m0 * std::pow(std::max(first.max_estimate, 1.0), 1.0 / q);
+  int level = m0;
+  while (level <= plan.m_max / 2 && 2.0 * level <= wanted) level *= 2;
+  return std::min(std::max(2 * m0, level / 2), plan.m_max);
+}
+
+bool accept_refinement(const SimOptions& options, int m_max, SimResult& res, SimResult& prev, SimResult&& next,
                        const LoopStats& st) {
   const int runs = res.runs + 1;
   const std::int64_t total = res.substeps_total + st.substeps;
   const std::int64_t stressed = res.stressed_periods;
-  const double change = change_between(prev, next);
+  double change = 0.0, time_change = 0.0;
+  bool agree = false;
+  if (prev.failed == next.failed) {
+    bool time_agrees = true;
+    if (next.failed) {
+      time_change = std::fabs(*prev.failure_time_s - *next.failure_time_s);
+      time_agrees = time_change <= options.ttol_s;
+      change = common_part_change(prev, next);
+    } else {
+      change = metric_change(prev, next);
+    }
+    agree = time_agrees && change <= options.rtol && margins_resolved(prev, next);
+  }
+  std::optional<double> earliest = res.earliest_failure_s;
+  if (next.failed && (!earliest || *next.failure_time_s < *earliest)) earliest = next.failure_time_s;
+  const int agreements = agree ? prev.agreements + 1 : 0;
   res = std::move(next);
   res.runs = runs;
   res.substeps_total = total;
   res.stressed_periods = stressed;
   res.refinement_change = change;
-  res.converged = change <= options.check;
-  if (res.converged) return true;
+  res.failure_time_change_s = time_change;
+  res.earliest_failure_s = earliest;
+  res.agreements = agreements;
+  // A completed run is accepted on one agreement; a diverging one on two, from kMinFailureSubsteps on.
+  const bool done = agree && (!res.failed || (agreements >= 2 && res.substeps >= kMinFailureSubsteps));
+  res.unresolved = !done;
+  if (done) return true;
+  // A diverging run stops at kMaxFailureSubsteps (it is never feasible; unresolved when unsettled).
+  if (res.failed && res.substeps >= kMaxFailureSubsteps) return true;
+  // Hopeless: the metrics still change so much that even at order 3 (each doubling divides the change
+  // by 8) the agreement would come only after m_max.
+  if (change > options.rtol) {
+    const double levels = std::ceil(std::log(change / options.rtol) / std::log(8.0));
+    if (static_cast<double>(res.substeps) * std::exp2(levels) > static_cast<double>(m_max)) return true;
+  }
   prev = res;
   return false;
 }
@@ -269,13 +359,13 @@ void refine(const PlantParams& plant, const ControllerParams& ctrl, const Gains&
   LoopSettings ls = plan.ls;
   ls.tol = 0.0;
   SimResult prev = res;
-  res.converged = false;
+  res.unresolved = true;
   LoopMetrics<double> lm;
-  while (ls.m < plan.m_max) {
-    ls.m = std::min(2 * ls.m, plan.m_max);
+  for (int m = first_refinement(plan, first); ls.m < plan.m_max; m = std::min(2 * ls.m, plan.m_max)) {
+    ls.m = m;
     SimResult next = res;
     const LoopStats st = run_once<double>(plant, ctrl, gain_set(gains), reference, ls, options.record_series, next, lm);
-    if (accept_refinement(options, res, prev, std::move(next), st)) break;
+    if (accept_refinement(options, plan.m_max, res, prev, std::move(next), st)) break;
   }
 }
 

@@ -9,6 +9,7 @@
 // on the integration scheme beyond the scheme's accuracy.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -30,17 +31,25 @@ namespace tb::servo {
 /// Most substeps one controller period may be split into (sim.max_step and sim.max_substeps).
 inline constexpr int kMaxStepsPerPeriod = 100'000;
 
-/// Integration and recording settings (keys sim.scheme, sim.tol, sim.check, sim.max_step,
-/// sim.max_substeps, sim.record). Error control (docs/servo-model.md, section 4):
+/// Integration and recording settings (keys sim.scheme, sim.tol, sim.rtol, sim.ttol, sim.min_damping,
+/// sim.max_step, sim.max_substeps, sim.record). Error control (docs/servo-model.md, section 4): the
+/// metrics users read are what is controlled, to the accuracy targets rtol (relative, every metric)
+/// and ttol (absolute, the failure time), and so is the verdict (completed or diverged):
 ///  1. the cycle is integrated with m = ceil(Ts / max_step) equal substeps in every controller period,
-///     measuring the embedded Rosenbrock error estimate of every substep against tol;
-///  2. if some substep's estimate exceeded tol, the run diverged, or the loop is lightly damped
-///     (min_damping), the cycle is integrated again with
-///     2m substeps, and so on, until two successive runs agree on every metric (and on the failure
-///     time) within the relative tolerance `check`, or max_substeps is reached; the finer run is kept.
+///     measuring the embedded Rosenbrock error estimate of every substep against tol and the smallest
+///     distance of the state to the failure bounds (the margins);
+///  2. the run is kept unless some substep's estimate exceeded tol, the run diverged, the loop is
+///     lightly damped (min_damping) or a margin is small; otherwise
+///  3. the cycle is integrated again with 2m, 4m, ... substeps until the last two runs agree: both
+///     complete with every metric changed by at most 3 rtol (the finer run's error is then at most
+///     rtol for a convergence order of 2 or more), or both diverge with failure times at most ttol
+///     apart; and in both cases the finer run's margins exceed twice their change (no substep of the
+///     true solution can have crossed a bound that the runs did not). The finer run is kept.
+///  4. A run for which max_substeps ends the refinement first is kept as `unresolved`: its verdict or
+///     metrics do not meet the targets, and stage 2 never counts it feasible.
 /// The embedded estimate alone is not a reliable guide in this closed loop (the controller amplifies
 /// errors near a stability boundary, and the friction transition defeats it), so it only decides
-/// whether to check; the check compares what users read: the metrics.
+/// whether to check; the check compares what users read: the metrics, the failure time and the margins.
 struct SimOptions {
   /// "ros4" (default: L-stable 4th-order Rosenbrock with an embedded 3rd-order error estimate, exact
   /// Jacobian), "ros3" (L-stable 3rd-order Rosenbrock, embedded 2nd order) or "rk4" (explicit
@@ -50,8 +59,12 @@ struct SimOptions {
   /// per-component scales of detail::ErrorScales). 0 switches error control off: every period then
   /// takes ceil(Ts / max_step) equal substeps and no run is repeated.
   double tol = 1e-4;
-  /// Relative agreement of the metrics between two successive refinements that ends the refinement.
-  double check = 1e-4;
+  /// Relative accuracy target of every metric (max and RMS error, RMS and peak u, peak flows, pressure
+  /// ranges). The spec asks 1e-4 in the paper's gain box and 1e-3 over the wide box and under plant
+  /// variations (stage 2 picks the target of its box, problems/stage2/stage2.hpp).
+  double rtol = 1e-4;
+  /// Accuracy target of the failure time of a diverging run [s].
+  double ttol_s = 1e-3;
   /// A run is also checked when the loop is lightly damped: when its least-damped mode faster than
   /// 0.2 rad per period (linearized at the samples of peak reference speed) decays by less than this
   /// fraction per controller period. One step per period then damps the loop's own oscillation, which
@@ -60,14 +73,16 @@ struct SimOptions {
   /// Largest integration substep [s]: each controller period has at least ceil(Ts / max_step) equal
   /// substeps (exactly that many when tol = 0).
   double max_step_s = 1.0e-3;
-  /// Most substeps per period that the refinement may reach; a run still changing by more than `check`
-  /// there is kept and reported as not converged (SimResult::converged = false).
-  int max_substeps = 256;
+  /// Most substeps per period that the refinement may reach; a run whose last two runs still disagree
+  /// there is kept and reported as unresolved (SimResult::unresolved).
+  int max_substeps = 2048;
   /// Keep the per-sample series (t, y_d, y, e, u, p1, p2, flows) in SimResult::series.
   bool record_series = false;
 
-  /// Keys scheme, tol, check, min_damping, max_step, max_substeps, record (each prefixed by `prefix`).
-  void bind(tb::OptionBinder& b, const std::string& prefix);
+  /// Keys scheme, tol, rtol, ttol, min_damping, max_step, max_substeps, record (each prefixed by `prefix`).
+  /// With `rtol_auto_doc`, rtol also accepts 0, documented with that text (a caller that picks the target
+  /// itself, such as stage 2 by its gain box, and resolves 0 before simulating).
+  void bind(tb::OptionBinder& b, const std::string& prefix, const char* rtol_auto_doc = nullptr);
   void bind(tb::OptionBinder& b) { bind(b, ""); }
 };
 
@@ -86,6 +101,18 @@ struct SimSeries {
   std::vector<double> q2_m3s;  ///< valve flow out of chamber 2 at t_k [m^3/s]
   std::size_t size() const { return t_s.size(); }
 };
+
+/// The running metric sums of a run after sample k (error control: the part of two diverging runs
+/// before their failures is compared at a sample both reached).
+struct MetricCheckpoint {
+  std::int64_t k = 0;        ///< sample index (the sums cover samples 0..k)
+  double sse_m2 = 0.0;       ///< sum of e^2 [m^2]
+  double ssu_V2 = 0.0;       ///< sum of u^2 [V^2]
+  double max_abs_e_m = 0.0;  ///< max |e| [m]
+  double max_abs_u_V = 0.0;  ///< max |u| [V]
+};
+/// Samples between two checkpoints.
+inline constexpr std::int64_t kCheckpointStride = 50;
 
 /// Outcome of one closed-loop simulation. Metrics cover the samples simulated before a failure
 /// (all N + 1 when it did not fail; zero when not even sample 0 was valid).
@@ -115,8 +142,27 @@ struct SimResult {
   std::int64_t substeps_total = 0;    ///< substeps over all runs (the cost)
   std::int64_t stressed_periods = 0;  ///< periods of the first run whose error estimate exceeded tol
   double refinement_change = 0.0;     ///< largest relative change of a metric between the last two runs
-                                      ///< (0 after one run): an estimate of the error left
-  bool converged = true;              ///< false when max_substeps ended the refinement above `check`
+                                      ///< that both completed (0 after one run); a third of it bounds the
+                                      ///< error left for a convergence order of 2 or more
+  double failure_time_change_s = 0.0;  ///< change of the failure time between the last two runs that both
+                                       ///< diverged [s] (0 otherwise)
+  /// True when max_substeps ended the refinement before the last two runs agreed (SimOptions, step 4):
+  /// the verdict, the failure time or a metric may be off by more than the targets. Never set with
+  /// error control off (tol = 0), where no accuracy is claimed.
+  bool unresolved = false;
+  /// Earliest failure time of any run of the refinement [s] (empty when none diverged): for an
+  /// unresolved run, the time up to which survival is vouched for.
+  std::optional<double> earliest_failure_s;
+  /// Smallest distance of a chamber pressure to its bounds [0, 2 ps] over the substeps of the run kept
+  /// [Pa], and of the position to [0, L] [m]; for a run that diverged, over its substeps before the 2 ms
+  /// that precede the failing period (infinite when there were none).
+  double margin_p_Pa = HUGE_VAL;
+  double margin_y_m = HUGE_VAL;
+  /// The running metrics at every kCheckpointStride-th sample (k = 49, 99, ...) of the run kept.
+  std::vector<MetricCheckpoint> checkpoints;
+  /// Consecutive refinements whose runs agreed (a diverging run is accepted after two: three runs
+  /// with the same verdict, failure time and common part).
+  int agreements = 0;
   /// Largest |z| of the loop's modes faster than 0.2 rad per period, linearized at the peak-speed
   /// samples of the first run (0: not computed, i.e. error control off or the run was checked anyway).
   double loop_mode_modulus = 0.0;

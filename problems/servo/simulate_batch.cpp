@@ -2,8 +2,9 @@
 //
 // Each gain set gets exactly the runs simulate() would give it: the first run of every gain set is
 // taken kPackWidth at a time in the lanes of a pack; then the gain sets that need a check go through
-// the refinement levels 2m, 4m, ... together, again a pack at a time (all of them have the same
-// substep count at the same level), and each leaves the refinement when its own runs agree. The
+// their refinement levels (each its own first refinement, then doubling), those due at the same
+// substep count together, again a pack at a time, and each leaves the refinement when its own runs
+// agree. The
 // lanes of a pack never share a decision: failures, error estimates, metrics and the damping check
 // are per lane. So result i equals simulate(plant, controller, gains[i], reference, options) in
 // every field but the wall time, bit for bit (tests/servo/simd_test.cpp).
@@ -87,26 +88,38 @@ std::vector<SimResult> simulate_batch(const PlantParams& plant, const Controller
   std::vector<detail::Capture> captures(gains.size());
   run_packs(valid, plan.ls, out, stats, &captures);
 
-  // The refinement, level by level.
+  // The refinement: each gain set has its own next substep count (its first refinement from its first
+  // run, then doubling); the sets due at the lowest count run together, a pack at a time.
   std::vector<std::size_t> pending;
+  std::vector<int> next_m(gains.size(), 0);
   for (std::size_t i : valid) {
     if (detail::needs_check(plant, ctrl, gains[i], reference, plan, stats[i], captures[i], out[i])) {
-      out[i].converged = false;
-      pending.push_back(i);
+      out[i].unresolved = true;
+      if (plan.ls.m < plan.m_max) {
+        pending.push_back(i);
+        next_m[i] = detail::first_refinement(plan, stats[i]);
+      }
     }
   }
   std::vector<SimResult> prev(gains.size()), next(gains.size());
   for (std::size_t i : pending) prev[i] = out[i];
   detail::LoopSettings ls = plan.ls;
   ls.tol = 0.0;
-  while (!pending.empty() && ls.m < plan.m_max) {
-    ls.m = std::min(2 * ls.m, plan.m_max);
-    for (std::size_t i : pending) next[i] = out[i];
-    run_packs(pending, ls, next, stats, nullptr);
-    std::vector<std::size_t> still;
-    for (std::size_t i : pending) {
-      if (!detail::accept_refinement(options, out[i], prev[i], std::move(next[i]), stats[i])) still.push_back(i);
+  while (!pending.empty()) {
+    ls.m = next_m[pending.front()];
+    for (std::size_t i : pending) ls.m = std::min(ls.m, next_m[i]);
+    std::vector<std::size_t> due, still;
+    for (std::size_t i : pending) (next_m[i] == ls.m ? due : still).push_back(i);
+    for (std::size_t i : due) next[i] = out[i];
+    run_packs(due, ls, next, stats, nullptr);
+    for (std::size_t i : due) {
+      if (!detail::accept_refinement(options, plan.m_max, out[i], prev[i], std::move(next[i]), stats[i]) &&
+          ls.m < plan.m_max) {
+        next_m[i] = std::min(2 * ls.m, plan.m_max);
+        still.push_back(i);
+      }
     }
+    std::sort(still.begin(), still.end());
     pending = std::move(still);
   }
   // Wall time: the whole batch's, shared evenly (lanes run together and cannot be timed apart).

@@ -12,6 +12,16 @@
 
 namespace tb::servo::detail {
 
+/// A first run whose margin to a failure bound is below this fraction of the bound's range (2 ps for
+/// the pressures, L for the position) is checked against finer runs, as a run that may have crossed it.
+inline constexpr double kCheckMarginFraction = 0.05;
+/// A diverging run's failure time is accepted from this many substeps per period on (a substep of
+/// 62.5 us at Ts = 1 ms), and only when three successive runs agree.
+inline constexpr int kMinFailureSubsteps = 16;
+/// A diverging run is never feasible: its refinement stops at this many substeps per period (or
+/// max_substeps when lower), and it is unresolved when its failure time is not settled by then.
+inline constexpr int kMaxFailureSubsteps = 512;
+
 /// What one simulation will do, after its settings were validated.
 struct RunPlan {
   bool ok = false;           ///< false: the settings are invalid and res holds the failure
@@ -34,10 +44,18 @@ bool needs_check(const PlantParams& plant, const ControllerParams& ctrl, const G
                  const SampledReference& reference, const RunPlan& plan, const LoopStats& first, const Capture& capture,
                  SimResult& res);
 
-/// Takes `next` (a run with twice the substeps of the last, and its statistics) as the newest
-/// refinement of res, against `prev` (the run before it). Returns true when the refinement has
-/// converged (every metric within options.check); else prev becomes the new run.
-bool accept_refinement(const SimOptions& options, SimResult& res, SimResult& prev, SimResult&& next,
+/// The substeps of the first refinement after a first run that needs a check: one level below the
+/// power-of-two multiple of m0 at or under m0 est^(1/q) (q the order of the scheme's error estimate,
+/// est its largest norm in the first run: the count that would bring every substep's estimate to
+/// tol; the metrics usually meet rtol there or one level up), and at least 2 m0; at most m_max.
+int first_refinement(const RunPlan& plan, const LoopStats& first);
+
+/// Takes `next` (a run with more substeps of the last, and its statistics) as the newest
+/// refinement of res, against `prev` (the run before it). Returns true when the refinement ends: the
+/// runs agree (SimOptions, step 3), or their change is too large to vanish before m_max substeps
+/// (res stays unresolved). Else prev becomes the new run, and res is marked unresolved until a later
+/// refinement agrees.
+bool accept_refinement(const SimOptions& options, int m_max, SimResult& res, SimResult& prev, SimResult&& next,
                        const LoopStats& st);
 
 /// The refinement of SimOptions (runs with 2m, 4m, ... substeps after a first run that needs a check:
@@ -88,8 +106,20 @@ void run_lanes(const PlantParams& plant, const ControllerParams& ctrl, const Gai
   L max_q1(0.0), max_q2(0.0), p1_lo(inf), p1_hi(-inf), p2_lo(inf), p2_hi(-inf);
   if (e_k) e_k->clear();
   L v_last(0.0);
+  for (int j = 0; j < W; ++j) {
+    res[j].checkpoints.clear();
+    res[j].checkpoints.reserve(static_cast<std::size_t>(ls.N / kCheckpointStride + 1));
+  }
   auto sink = [&](std::int64_t k, double t, const traj::RefSample& ref, const X<T>& xk, const BasicControlOutput<T>& co,
                   const Aux<T>& a0, const M& alive) {
+    if ((k + 1) % kCheckpointStride == 0) {
+      using LT = ScalarTraits<L>;
+      const L sse = lanes_of(lm.sse), ssu = lanes_of(lm.ssu), me = lanes_of(lm.max_abs_e), mu = lanes_of(lm.max_abs_u);
+      for (int j = 0; j < W; ++j) {
+        if (!Tr::lane_mask(alive, j)) continue;
+        res[j].checkpoints.push_back({k, LT::lane(sse, j), LT::lane(ssu, j), LT::lane(me, j), LT::lane(mu, j)});
+      }
+    }
     max_q1 = select(alive, max_of(max_q1, abs_of(lanes_of(a0.q1))), max_q1);
     max_q2 = select(alive, max_of(max_q2, abs_of(lanes_of(a0.q2))), max_q2);
     const L p1 = lanes_of(xk.p1), p2 = lanes_of(xk.p2);
@@ -142,6 +172,8 @@ void run_lanes(const PlantParams& plant, const ControllerParams& ctrl, const Gai
     r.failure_time_s.reset();
     if (f.failed) r.failure_time_s = f.time_s;
     r.samples_done = lm.samples[j];
+    r.margin_p_Pa = stats[j].margin_p_Pa;
+    r.margin_y_m = stats[j].margin_y_m;
     r.substeps = ls.m;
     r.step_s = ls.Ts / ls.m;
     const double n = static_cast<double>(std::max<std::int64_t>(lm.samples[j], 1));

@@ -16,24 +16,28 @@ bool is_nominal(const PlantVariation& v) {
 }
 }  // namespace
 
-RobustnessScore score_gains(const servo::ServoConfig& cfg, const servo::Gains& gains,
-                            const servo::SampledReference& reference, const servo::SimOptions& sim,
-                            const std::vector<PlantVariation>& set) {
+namespace {
+
+// The score of one gain set from its run on every plant of the set (in set order).
+RobustnessScore score_from(const std::vector<PlantVariation>& set, const std::vector<servo::PlantParams>& plants,
+                           const std::vector<const servo::SimResult*>& runs) {
   RobustnessScore s;
   double sum = 0.0;
-  for (const PlantVariation& v : set) {
-    const servo::PlantParams plant = vary(cfg.plant, v);
-    const servo::SimResult r = servo::simulate(plant, cfg.controller, gains, reference, sim);
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const PlantVariation& v = set[i];
+    const servo::SimResult& r = *runs[i];
     PlantScore p;
     p.variation = v;
     p.failed = r.failed && !r.diverged;
     p.diverged = r.diverged;
-    p.f_m = p.failed ? kNaN : stage2_objective(r, plant.L);
+    p.unresolved = r.unresolved;
+    p.f_m = p.failed ? kNaN : stage2_objective(r, plants[i].L);
     p.rms_error_m = r.rms_error_m;
     p.max_error_m = r.max_error_m;
     p.survived_s = r.failed ? r.failure_time_s.value_or(0.0) : r.duration_s;
     s.failed += p.failed;
     s.diverged += p.diverged;
+    s.unresolved += p.unresolved;
     sum += p.f_m;
     if (s.plants.empty() || !(p.f_m <= s.worst_m)) {  // NaN propagates into worst
       s.worst_m = p.f_m;
@@ -47,20 +51,68 @@ RobustnessScore score_gains(const servo::ServoConfig& cfg, const servo::Gains& g
   return s;
 }
 
+}  // namespace
+
+RobustnessScore score_gains(const servo::ServoConfig& cfg, const servo::Gains& gains,
+                            const servo::SampledReference& reference, const servo::SimOptions& sim,
+                            const std::vector<PlantVariation>& set) {
+  std::vector<servo::PlantParams> plants;
+  std::vector<servo::SimResult> results;
+  for (const PlantVariation& v : set) {
+    plants.push_back(vary(cfg.plant, v));
+    results.push_back(servo::simulate(plants.back(), cfg.controller, gains, reference, sim));
+  }
+  std::vector<const servo::SimResult*> runs;
+  for (const auto& r : results) runs.push_back(&r);
+  return score_from(set, plants, runs);
+}
+
+std::vector<RobustnessScore> score_gains(const servo::ServoConfig& cfg, std::span<const servo::Gains> gains,
+                                         const servo::SampledReference& reference, const servo::SimOptions& sim,
+                                         const std::vector<PlantVariation>& set) {
+  std::vector<servo::PlantParams> plants;
+  std::vector<std::vector<servo::SimResult>> per_plant;  // [plant][gain set]
+  for (const PlantVariation& v : set) {
+    plants.push_back(vary(cfg.plant, v));
+    per_plant.push_back(servo::simulate_batch(plants.back(), cfg.controller, gains, reference, sim));
+  }
+  std::vector<RobustnessScore> out;
+  out.reserve(gains.size());
+  for (std::size_t g = 0; g < gains.size(); ++g) {
+    std::vector<const servo::SimResult*> runs;
+    for (const auto& results : per_plant) runs.push_back(&results[g]);
+    out.push_back(score_from(set, plants, runs));
+  }
+  return out;
+}
+
+std::vector<std::vector<double>> heldout_metrics_batch(const Stage2Options& o, std::span<const double> xs,
+                                                       const servo::SampledReference& reference) {
+  std::vector<servo::Gains> gains;
+  for (std::size_t i = 0; i + 3 <= xs.size(); i += 3) gains.push_back(gains_at(xs.subspan(i, 3)));
+  std::vector<std::vector<double>> out;
+  for (const RobustnessScore& s : score_gains(o.servo, gains, reference, o.sim, held_out_variations())) {
+    out.push_back(heldout_metrics(s));
+  }
+  return out;
+}
+
 const std::vector<std::string>& heldout_metric_names() {
   static const std::vector<std::string> names{"heldout_nominal_rms_error_m", "heldout_mean_rms_error_m",
-                                              "heldout_worst_rms_error_m", "heldout_diverged"};
+                                              "heldout_worst_rms_error_m", "heldout_diverged",
+                                              "heldout_unresolved"};
   return names;
 }
 
 std::vector<double> heldout_metrics(const RobustnessScore& s) {
-  return {s.nominal_m, s.mean_m, s.worst_m, static_cast<double>(s.diverged)};
+  return {s.nominal_m, s.mean_m, s.worst_m, static_cast<double>(s.diverged), static_cast<double>(s.unresolved)};
 }
 
 RobustStage2Model::RobustStage2Model(Stage2Options options, std::shared_ptr<const traj::Trajectory> reference,
                                      std::string name)
     : options_(std::move(options)), reference_(std::move(reference)) {
   options_.validate();
+  options_.sim = options_.sim_options();
   if (options_.objective != "mean" && options_.objective != "worst") {
     throw std::logic_error("RobustStage2Model: objective must be mean or worst");
   }
@@ -103,6 +155,7 @@ void RobustStage2Model::combine(const std::vector<servo::SimResult>& runs, Evalu
       arg = p;
     }
     violation = std::max(violation, stability_violation(r));
+    if (r.unresolved) out.unresolved = true;
     if (r.diverged) {
       diverged += 1.0;
       if (!out.diverged) out.failure_reason = "plant '" + tuning_[p].label + "': " + r.failure_reason;
@@ -170,6 +223,10 @@ void RobustStage2Model::evaluate_with_derivatives(std::span<const double> x, Eva
 
 std::vector<double> RobustStage2Model::final_metrics(std::span<const double> x) const {
   return heldout_metrics(score_gains(options_.servo, gains_at(x), *samples_, options_.sim, held_out_variations()));
+}
+
+std::vector<std::vector<double>> RobustStage2Model::final_metrics_batch(std::span<const double> xs) const {
+  return heldout_metrics_batch(options_, xs, *samples_);
 }
 
 }  // namespace tb::stage2

@@ -23,6 +23,7 @@ struct PlantScore {
   double max_error_m = 0.0;  ///< max |e| over the samples simulated [m]
   bool diverged = false;     ///< the run left the physical range (then f_m counts the rest as L)
   bool failed = false;       ///< the settings could not be simulated (f_m is NaN)
+  bool unresolved = false;   ///< the simulation missed its accuracy targets (servo::SimResult::unresolved)
   double survived_s = 0.0;   ///< time simulated before a divergence (T when none) [s]
 };
 
@@ -36,6 +37,7 @@ struct RobustnessScore {
   std::size_t worst_index = 0;
   int diverged = 0;  ///< plants whose run diverged
   int failed = 0;    ///< plants that could not be simulated (their f_m is NaN: mean and worst are NaN)
+  int unresolved = 0;  ///< plants whose simulation missed its accuracy targets
 };
 
 /// The gains on every plant vary(cfg.plant, v) of `set`, the controller keeping cfg.controller, the
@@ -43,6 +45,14 @@ struct RobustnessScore {
 RobustnessScore score_gains(const servo::ServoConfig& cfg, const servo::Gains& gains,
                             const servo::SampledReference& reference, const servo::SimOptions& sim,
                             const std::vector<PlantVariation>& set);
+/// score_gains() of many gain sets, plant by plant with the gain sets in SIMD lanes
+/// (servo::simulate_batch): entry i equals score_gains() of gains[i] bit for bit.
+std::vector<RobustnessScore> score_gains(const servo::ServoConfig& cfg, std::span<const servo::Gains> gains,
+                                         const servo::SampledReference& reference, const servo::SimOptions& sim,
+                                         const std::vector<PlantVariation>& set);
+/// The held-out final metrics (heldout_metric_names()) of n points (xs row-major, n x 3).
+std::vector<std::vector<double>> heldout_metrics_batch(const Stage2Options& o, std::span<const double> xs,
+                                                       const servo::SampledReference& reference);
 
 /// Final-metric names of the held-out score, and their values for a score.
 const std::vector<std::string>& heldout_metric_names();
@@ -62,6 +72,7 @@ class RobustStage2Model {
   void evaluate_with_derivatives(std::span<const double> x, Evaluation& out, std::span<double> grad_f,
                                  std::span<double> jac_c) const;
   std::vector<double> final_metrics(std::span<const double> x) const;
+  std::vector<std::vector<double>> final_metrics_batch(std::span<const double> xs) const;
   const std::vector<PlantVariation>& tuning_set() const { return tuning_; }
 
  private:
@@ -79,5 +90,6 @@ static_assert(ProblemModel<RobustStage2Model>);
 static_assert(HasDerivatives<RobustStage2Model>);
 static_assert(HasBatch<RobustStage2Model>);
 static_assert(HasFinalMetrics<RobustStage2Model>);
+static_assert(HasFinalMetricsBatch<RobustStage2Model>);
 
 }  // namespace tb::stage2

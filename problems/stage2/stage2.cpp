@@ -24,7 +24,9 @@ void Stage2Options::bind(OptionBinder& b) {
   b.add("tuning_seed", tuning_seed, "seed of the tuning set's Latin hypercube", {.min = 0});
   b.add("heldout", heldout, "score the best point once on the held-out plant variations (final metrics heldout_*)");
   servo.bind(b);
-  sim.bind(b, "sim.");
+  sim.bind(b, "sim.",
+           "0 = the spec's target for this problem: 1e-4 in the paper box without sensor errors, else 1e-3 (wide box, "
+           "sensor errors, plant variations)");
   // Keys added after results were published: absent from canonical specs (and run seeds) at their defaults.
   for (const auto& [key, value] : {std::pair<const char*, const char*>{"objective", "nominal"},
                                    {"tuning_samples", "8"},
@@ -36,6 +38,15 @@ void Stage2Options::bind(OptionBinder& b) {
                                    {"sensor.noise_seed", "1"}}) {
     b.omit_from_canonical_when(key, value);
   }
+}
+
+servo::SimOptions Stage2Options::sim_options() const {
+  servo::SimOptions s = sim;
+  const servo::SensorParams& se = servo.sensor;
+  const bool sensors = se.quantum_m > 0.0 || se.noise_y_m > 0.0 || se.noise_p_Pa > 0.0;
+  // Robust tuning simulates plant variations: the spec's target there is 1e-3.
+  if (s.rtol == 0.0) s.rtol = bounds == "paper" && !sensors && objective == "nominal" ? kPaperBoxRtol : kWideRtol;
+  return s;
 }
 
 void Stage2Options::validate() const {
@@ -76,7 +87,10 @@ double stage2_objective(const servo::SimResult& r, double L_m) {
 double stability_violation(const servo::SimResult& r) {
   const double T = r.duration_s;
   const double survived = r.failed ? r.failure_time_s.value_or(0.0) : T;
-  return T > 0.0 ? 1.0 - survived / T : 0.0;
+  const double v = T > 0.0 ? 1.0 - survived / T : 0.0;
+  // An unresolved run may diverge: it is never feasible, at least one sample's worth of the cycle off.
+  if (r.unresolved) return std::max(v, 1.0 / static_cast<double>(std::max<std::int64_t>(r.samples_planned, 1)));
+  return v;
 }
 
 std::shared_ptr<const servo::SampledReference> sample_reference(const Stage2Options& o, const traj::Trajectory& ref) {
@@ -113,6 +127,7 @@ double objective_per_rms_derivative(const servo::SimResult& r, double f) {
 Stage2Model::Stage2Model(Stage2Options options, std::shared_ptr<const traj::Trajectory> reference, std::string name)
     : options_(std::move(options)), reference_(std::move(reference)) {
   options_.validate();
+  options_.sim = options_.sim_options();
   if (options_.objective != "nominal") {
     throw std::logic_error("Stage2Model: objective=" + options_.objective + " is RobustStage2Model's");
   }
@@ -141,6 +156,11 @@ std::vector<double> Stage2Model::final_metrics(std::span<const double> x) const 
   return heldout_metrics(score_gains(options_.servo, gains_at(x), *samples_, options_.sim, held_out_variations()));
 }
 
+std::vector<std::vector<double>> Stage2Model::final_metrics_batch(std::span<const double> xs) const {
+  if (!options_.heldout) return std::vector<std::vector<double>>(xs.size() / 3);
+  return heldout_metrics_batch(options_, xs, *samples_);
+}
+
 void Stage2Model::fill(const servo::SimResult& r, Evaluation& out) const {
   const double T = r.duration_s;
   const double survived = r.failed ? r.failure_time_s.value_or(0.0) : T;
@@ -166,6 +186,7 @@ void Stage2Model::fill(const servo::SimResult& r, Evaluation& out) const {
   }
   out.f = stage2_objective(r, options_.servo.plant.L);
   out.c.assign(1, stability_violation(r));
+  out.unresolved = r.unresolved;
   if (r.diverged) {
     out.diverged = true;
     out.failure_reason = r.failure_reason;

@@ -52,10 +52,25 @@ struct Stage2Options {
   /// metrics heldout_*; problems/stage2/robust.hpp). Always on for objective = mean | worst.
   bool heldout = false;
   servo::ServoConfig servo;  ///< plant.*, controller.*, rig.* and sensor.* keys
-  servo::SimOptions sim;     ///< sim.* keys (integration scheme and step)
+  /// sim.* keys (integration scheme, accuracy targets). sim.rtol = 0 (the default) is the spec's target
+  /// (docs/stage2.md): 1e-4 relative in the paper box without sensor errors, 1e-3 otherwise (the wide
+  /// box; with sensor errors, where a quantised position makes 1e-4 the floor of agreement between
+  /// integrators; and for plant variations); sim_options() resolves it.
+  servo::SimOptions sim = auto_target_sim();
 
   void bind(OptionBinder& b);
   void validate() const;
+  /// sim with the accuracy target resolved (sim.rtol = 0 replaced by the spec's target).
+  servo::SimOptions sim_options() const;
+  /// The spec's accuracy targets: in the paper box, and elsewhere.
+  static constexpr double kPaperBoxRtol = 1e-4, kWideRtol = 1e-3;
+
+ private:
+  static servo::SimOptions auto_target_sim() {
+    servo::SimOptions s;
+    s.rtol = 0.0;
+    return s;
+  }
 };
 
 const std::vector<std::string>& stage2_metric_names();
@@ -65,7 +80,8 @@ servo::Gains gains_at(std::span<const double> x);
 /// The stage-2 objective of a simulation (docs/stage2.md): its RMS error when it completed, else the
 /// RMS over all samples planned with every unreached sample counted as an error of the stroke L_m.
 double stage2_objective(const servo::SimResult& r, double L_m);
-/// The stability constraint 1 - t_fail / T (0 for a run that completed).
+/// The stability constraint 1 - t_fail / T (0 for a run that completed); for an unresolved run at least
+/// 1 / (N + 1), so that it is never feasible (servo::SimResult::unresolved).
 double stability_violation(const servo::SimResult& r);
 /// The problem's reference sampled at the controller's samples, with the sensor errors of o drawn.
 std::shared_ptr<const servo::SampledReference> sample_reference(const Stage2Options& o, const traj::Trajectory& ref);
@@ -97,6 +113,8 @@ class Stage2Model {
   /// The held-out score at x (ProblemInfo::final_metric_names: heldout_* when the option heldout is
   /// set, else none): measured once per run at its best point (core HasFinalMetrics).
   std::vector<double> final_metrics(std::span<const double> x) const;
+  /// final_metrics() of n points (xs row-major), the held-out plants simulated with the points in SIMD lanes.
+  std::vector<std::vector<double>> final_metrics_batch(std::span<const double> xs) const;
   /// The full simulation at gains x (for reports and figures), with the per-sample series if asked.
   servo::SimResult simulate(std::span<const double> x, bool record_series) const;
   const traj::Trajectory& reference() const { return *reference_; }
@@ -114,5 +132,6 @@ static_assert(ProblemModel<Stage2Model>);
 static_assert(HasDerivatives<Stage2Model>);
 static_assert(HasResiduals<Stage2Model>);
 static_assert(HasFinalMetrics<Stage2Model>);
+static_assert(HasFinalMetricsBatch<Stage2Model>);
 
 }  // namespace tb::stage2

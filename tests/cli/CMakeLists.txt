@@ -287,3 +287,16 @@ add_test(NAME cli.lane_sharing_same_results
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/lane_sharing.toml ${CMAKE_CURRENT_BINARY_DIR}/lane_sharing
                  ${PROJECT_SOURCE_DIR}/bench/suites/smoke.toml)
 set_tests_properties(cli.lane_sharing_same_results PROPERTIES LABELS smoke TIMEOUT 900)
+
+# The error control at the stability edge: verdicts, failure times within 1 ms and metrics within 1e-3
+# against RK4 at 1e-6 s on the cases where earlier error controls were wrong, or an honest `unresolved`
+# that the stage-2 evaluation never counts feasible (docs/servo-model.md, section 4; about 10 s).
+add_test(NAME cli.error_control_reproducers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_error_control.py $<TARGET_FILE:tunebench>)
+set_tests_properties(cli.error_control_reproducers PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+# `tunebench verify` on a small store: the references cross-checked through `tunebench evaluate`, the
+# same result on 1 and 2 threads, tampered runs named, bad input refused (about 15 s).
+add_test(NAME cli.verify_store
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_verify.py $<TARGET_FILE:tunebench>
+                 ${CMAKE_CURRENT_BINARY_DIR}/verify_store)
+set_tests_properties(cli.verify_store PROPERTIES LABELS "smoke;slow" TIMEOUT 600)

@@ -147,7 +147,7 @@ def gains_file(exe, gains_path, out_path):
                     "max_flow_chamber2_m3s", "failed", "diverged", "failure_reason", "failure_time_s",
                     "samples_done"):
             check(batch[key] == one[key], f"gains {g}: {key} batch {batch[key]!r} vs one by one {one[key]!r}")
-        for key in ("runs", "substeps_per_period", "substeps_total", "converged"):
+        for key in ("runs", "substeps_per_period", "substeps_total", "unresolved"):
             check(batch["integration"][key] == one["integration"][key], f"gains {g}: integration.{key}")
     check(summary.get("failed") == failed, f"{out_path}: summary says {summary.get('failed')} failed, found {failed}")
 

@@ -107,8 +107,10 @@ def main():
                 check(h[0] <= h[2] and h[1] <= h[2], f"{spec} / {solver}: held-out nominal/mean above worst: {h}")
         gains = ",".join(repr(v) for v in run["x"])
         if "objective=mean" in spec and run["x"]:
-            s = subprocess.run([tunebench, "robustness", "--trajectory", "poly7", "--gains", gains, "--json"],
-                               capture_output=True, text=True)
+            # The problem's accuracy target: 1e-3 relative for the wide box (sim.rtol=0, docs/stage2.md).
+            rtol = "0.001" if "bounds=wide" in spec else "0.0001"
+            s = subprocess.run([tunebench, "robustness", "--trajectory", "poly7", "--gains", gains, "--json",
+                                "--set", "sim.rtol=" + rtol], capture_output=True, text=True)
             check(s.returncode == 0, f"robustness exit {s.returncode}: {s.stderr[-500:]}")
             if s.returncode == 0:
                 j = json.loads(s.stdout)

@@ -6,6 +6,7 @@ add_executable(servo_tests
   derivatives_test.cpp
   simd_test.cpp
   lane_pool_test.cpp
+  error_control_test.cpp
   sensors_test.cpp
   report_config_test.cpp
 )

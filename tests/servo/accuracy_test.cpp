@@ -70,7 +70,7 @@ void expect_within(const std::vector<Case>& cases, double ref_step_s, double bou
     ASSERT_FALSE(ref.failed) << c.why << ": " << ref.failure_reason;
     const SimResult r = run(c, SimOptions{});
     ASSERT_FALSE(r.failed) << c.why << ": " << r.failure_reason;
-    EXPECT_TRUE(r.converged) << c.why;
+    EXPECT_FALSE(r.unresolved) << c.why;
     EXPECT_LT(deviation(r, ref), bound) << c.why << " (" << r.substeps << " substeps, " << r.runs << " runs)";
     if (paper_box) {
       // In the paper's box the error estimate asks for at most one check (at the low-gain corner, where

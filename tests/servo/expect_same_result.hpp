@@ -3,6 +3,9 @@
 
 #include <string>
 
+#include <bit>
+#include <cstdint>
+
 #include <gtest/gtest.h>
 
 #include "problems/servo/simulate.hpp"
@@ -34,8 +37,21 @@ inline void expect_same(const servo::SimResult& b, const servo::SimResult& s, co
   EXPECT_EQ(b.substeps_total, s.substeps_total);
   EXPECT_EQ(b.stressed_periods, s.stressed_periods);
   EXPECT_EQ(b.refinement_change, s.refinement_change);
-  EXPECT_EQ(b.converged, s.converged);
+  EXPECT_EQ(b.failure_time_change_s, s.failure_time_change_s);
+  EXPECT_EQ(b.unresolved, s.unresolved);
+  EXPECT_EQ(b.earliest_failure_s, s.earliest_failure_s);
+  EXPECT_EQ(b.agreements, s.agreements);
   EXPECT_EQ(b.loop_mode_modulus, s.loop_mode_modulus);
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(b.margin_p_Pa), std::bit_cast<std::uint64_t>(s.margin_p_Pa));
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(b.margin_y_m), std::bit_cast<std::uint64_t>(s.margin_y_m));
+  ASSERT_EQ(b.checkpoints.size(), s.checkpoints.size());
+  for (std::size_t i = 0; i < b.checkpoints.size(); ++i) {
+    EXPECT_EQ(b.checkpoints[i].k, s.checkpoints[i].k);
+    EXPECT_EQ(b.checkpoints[i].sse_m2, s.checkpoints[i].sse_m2);
+    EXPECT_EQ(b.checkpoints[i].ssu_V2, s.checkpoints[i].ssu_V2);
+    EXPECT_EQ(b.checkpoints[i].max_abs_e_m, s.checkpoints[i].max_abs_e_m);
+    EXPECT_EQ(b.checkpoints[i].max_abs_u_V, s.checkpoints[i].max_abs_u_V);
+  }
 }
 
 }  // namespace tb::test

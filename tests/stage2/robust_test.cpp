@@ -129,7 +129,7 @@ TEST(RobustStage2, MeanAndWorstAreOverSeparateSimulationsOfTheTuningPlants) {
   EXPECT_DOUBLE_EQ(em.f, sum / 3.0);
   EXPECT_EQ(ew.f, top);
   EXPECT_GT(top, sum / 3.0);
-  EXPECT_EQ(mean.info().final_metric_names.size(), 4u);
+  EXPECT_EQ(mean.info().final_metric_names.size(), 5u);
   EXPECT_FALSE(mean.has_residuals());
 }
 
@@ -178,19 +178,23 @@ TEST(RobustStage2, RunsEndWithTheHeldOutScoreOfTheirBestPoint) {
   auto solver = solvers.make("firefly:population=6");
   const tb::Result r = tb::solve_seeded(*solver, m, budget, 1);
   ASSERT_EQ(r.metric_names.size(), r.metrics.size());
-  ASSERT_EQ(r.metric_names.back(), "heldout_diverged");
+  ASSERT_EQ(r.metric_names.back(), "heldout_unresolved");
   EXPECT_EQ(r.evaluations, 12);  // the held-out score is not counted
   const auto ref = tb::servo::SampledReference::of(tb::traj::Poly7Trajectory{}, 1e-3);
-  const auto s = tb::stage2::score_gains(tb::servo::ServoConfig{}, {r.x[0], r.x[1], r.x[2]}, ref,
-                                         tb::servo::SimOptions{}, tb::stage2::held_out_variations());
-  const std::size_t k = r.metric_names.size() - 4;
+  // Robust tuning simulates plant variations: its accuracy target is the spec's 1e-3 (docs/stage2.md).
+  tb::servo::SimOptions sim;
+  sim.rtol = tb::stage2::Stage2Options::kWideRtol;
+  const auto s = tb::stage2::score_gains(tb::servo::ServoConfig{}, {r.x[0], r.x[1], r.x[2]}, ref, sim,
+                                         tb::stage2::held_out_variations());
+  const std::size_t k = r.metric_names.size() - 5;
   EXPECT_EQ(r.metric_names[k], "heldout_nominal_rms_error_m");
   EXPECT_EQ(r.metrics[k], s.nominal_m);
   EXPECT_EQ(r.metrics[k + 1], s.mean_m);
   EXPECT_EQ(r.metrics[k + 2], s.worst_m);
+  EXPECT_EQ(r.metrics[k + 4], s.unresolved);
   // A nominal problem has no final metrics unless asked, and its canonical name is unchanged.
   EXPECT_TRUE(make("servo.stage2:trajectory=poly7").info().final_metric_names.empty());
-  EXPECT_EQ(make("servo.stage2:trajectory=poly7,heldout=true").info().final_metric_names.size(), 4u);
+  EXPECT_EQ(make("servo.stage2:trajectory=poly7,heldout=true").info().final_metric_names.size(), 5u);
   EXPECT_EQ(make("servo.stage2:trajectory=poly7").info().name.find("sensor"), std::string::npos);
   EXPECT_EQ(make("servo.stage2:trajectory=poly7").info().name.find("objective"), std::string::npos);
 }
