@@ -270,7 +270,8 @@ int run_report(const ReportArgs& args) {
     const auto pe = problem_entries.count(problem) ? problem_entries[problem] : nlohmann::json::object();
     const TargetSet targets = targets_for(given_targets, pe, problem_runs);
 
-    Table t_main, t_stop, t_target, t_metric;
+    Table t_main, t_stop, t_target, t_metric, t_unresolved;
+    t_unresolved.header = {"solver", "unresolved evaluations", "of evaluations", "runs with any"};
     t_main.caption = "Final objective of " + problem;
     t_main.header = {"solver",         "runs",  "feasible", "infeasible", "median f",     "IQR f",
                      "mean f",         "std f", "best f",   "worst f",    "median evals", "median eval. equiv.",
@@ -297,7 +298,12 @@ int run_report(const ReportArgs& args) {
       if (runs.empty()) continue;
       std::vector<double> f, evals, equiv, wall;
       std::map<std::string, std::size_t> stops;
+      double unresolved = 0.0, all_evals = 0.0;
+      std::size_t runs_unresolved = 0;
       for (const auto* r : runs) {
+        unresolved += r->unresolved_evaluations;
+        all_evals += r->evaluations;
+        runs_unresolved += r->unresolved_evaluations > 0.0;
         if (r->feasible) f.push_back(*r->f);
         evals.push_back(r->evaluations);
         equiv.push_back(r->evaluation_equivalents);
@@ -317,6 +323,10 @@ int run_report(const ReportArgs& args) {
       std::string stop_text;
       for (const auto& [k, v] : stops) stop_text += (stop_text.empty() ? "" : "; ") + k + ": " + std::to_string(v);
       t_stop.rows.push_back({solver, stop_text});
+      if (unresolved > 0.0) {
+        t_unresolved.rows.push_back({solver, count(unresolved), count(all_evals),
+                                     std::to_string(runs_unresolved) + " of " + std::to_string(runs.size())});
+      }
       std::vector<std::string> csv_row = {problem,
                                           solver,
                                           std::to_string(runs.size()),
@@ -382,6 +392,12 @@ int run_report(const ReportArgs& args) {
           targets.rule + ").\n\n";
     md += "### Final objective\n\n" + command + markdown_with_code(t_main) + "\n";
     md += "### Stop reasons\n\n" + command + markdown_with_code(t_stop) + "\n";
+    if (!t_unresolved.rows.empty()) {
+      md += "### Unresolved evaluations\n\nSimulations the error control could not settle to their accuracy "
+            "targets (docs/servo-model.md, section 4): never counted feasible, so never a run's answer or a "
+            "success.\n\n" +
+            command + markdown_with_code(t_unresolved) + "\n";
+    }
     if (!targets.targets.empty()) md += "### Success rate and ERT\n\n" + command + markdown_with_code(t_target) + "\n";
     Table t_base;
     t_base.caption = "Against the baseline on " + problem;

@@ -59,6 +59,7 @@ RunRow row_from_json(const nlohmann::json& j, const std::string& where) {
   r.evaluations = number_or(j, "evaluations", 0.0);
   r.evaluation_equivalents = number_or(j, "evaluation_equivalents", r.evaluations);
   r.wall_seconds = number_or(j, "wall_seconds", 0.0);
+  r.unresolved_evaluations = number_or(j, "unresolved_evaluations", 0.0);
   if (j.contains("metrics") && j["metrics"].is_object()) {
     for (const auto& [k, v] : j["metrics"].items()) {
       if (v.is_number()) r.metrics[k] = v.get<double>();

@@ -36,6 +36,9 @@ struct RunRow {
   double violation = 0.0;
   bool feasible = false;
   double evaluations = 0.0, evaluation_equivalents = 0.0, wall_seconds = 0.0;
+  /// Evaluations whose simulation the error control could not settle (never feasible; 0 when the run
+  /// file predates the field).
+  double unresolved_evaluations = 0.0;
   /// Runs the process computed at once (run file's runs_in_flight; 0: not recorded). Above the
   /// campaign's thread count the runs shared SIMD lanes, and wall_seconds includes the waits for the others.
   int runs_in_flight = 0;

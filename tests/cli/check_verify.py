@@ -136,6 +136,22 @@ def main():
     md2 = open(os.path.join(out2, "verify.md")).read()
     check(moved in md2 and flipped in md2 and "2 beyond a target" in md2, "verify.md does not list the tampered runs")
 
+    # The report shows the unresolved evaluations the runs counted, per solver (docs/report.md).
+    rep = os.path.join(work, "report")
+    r = run([exe, "report", store, "--out", rep])
+    check(r.returncode == 0, f"report exit {r.returncode}: {r.stderr[-500:]}")
+    summary = open(os.path.join(rep, "summary.md")).read()
+    total = sum(j.get("unresolved_evaluations", 0) for j in runs)
+    check(total > 0, "the wide-box runs of this suite should meet unresolved evaluations (saturated gains)")
+    check(("### Unresolved evaluations" in summary) == (total > 0), "report: unresolved section present iff counted")
+    shown = 0
+    for line in summary.split("### Unresolved evaluations")[1:]:
+        for row in line.split("\n"):
+            cells = [c.strip() for c in row.strip().strip("|").split("|")]
+            if len(cells) == 4 and cells[0].startswith("`") and cells[1].isdigit():
+                shown += int(cells[1])
+    check(shown == total, f"report shows {shown} unresolved evaluations, the runs counted {total}")
+
     # Bad input.
     for args, words in ((["--step", "0"], ("--step", "(0, 1e-4]")), (["--threads", "0"], ("--threads", "1..1024")),
                         ([], ())):
