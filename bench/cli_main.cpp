@@ -83,7 +83,7 @@ int tb::cli_main(int argc, char** argv) {
   simulate->add_option("--set", sim_args.settings,
                        "NAME=VALUE (repeatable, applied in order): plant.X changes the simulated plant only (the "
                        "controller keeps its nominal model: a mismatch study), controller.X the controller's model "
-                       "only, rig.X both at once; sim.* the integration (scheme, tol, check, max_step, max_substeps)");
+                       "only, rig.X both at once; sim.* the integration (scheme, tol, rtol, ttol, max_step, max_substeps)");
   simulate->add_option("--config", sim_args.config_file, "TOML file with [plant], [controller], [sim] tables");
   simulate->add_flag("--json", sim_args.json, "print one JSON object");
   simulate->add_option("--csv", sim_args.csv_path, "write one row per controller sample to this file");

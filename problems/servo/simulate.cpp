@@ -76,9 +76,11 @@ double metric_change(const SimResult& a, const SimResult& b) {
   return worst;
 }
 
-// The finer run's margin to a failure bound is resolved when it exceeds twice its change from the
-// coarser run: then no bound crossing can hide between the substeps of the true solution where both
-// runs saw none. An infinite margin (no substep to judge) is resolved only when both are infinite.
+// The finer run's margin to a failure bound is settled when it exceeds twice its change from the
+// coarser run. A margin that moves by half of itself or more between two runs says that a finer run may
+// cross the bound where these did not (an earlier oscillation trough, a dip between substeps:
+// docs/servo-model.md, section 4, "Verdicts"). An infinite margin (no substep to judge) is settled only
+// when both are infinite.
 bool margin_resolved(double coarse, double fine) {
   if (std::isinf(fine) && std::isinf(coarse)) return true;
   return fine > 2.0 * std::fabs(coarse - fine);

@@ -4,6 +4,7 @@ add_executable(core_tests
   input_text_test.cpp
   options_test.cpp
   output_file_test.cpp
+  penalty_boundary_test.cpp
   problem_handle_test.cpp
   run_clock_test.cpp
   seeding_test.cpp

@@ -5,6 +5,8 @@ add_executable(servo_tests
   accuracy_test.cpp
   derivatives_test.cpp
   simd_test.cpp
+  pack_max_min_test.cpp
+  plant_force_balance_test.cpp
   lane_pool_test.cpp
   error_control_test.cpp
   sensors_test.cpp

@@ -1,7 +1,9 @@
 add_executable(solver_tests
   adapters_test.cpp
+  nlopt_start_mapping_test.cpp
   firefly_test.cpp
   pagmo_test.cpp
+  pagmo_annealing_budget_test.cpp
   solver_contract_test.cpp
   stage1_epigraph_test.cpp
   stage2_gradient_test.cpp

@@ -1,6 +1,7 @@
 add_executable(trajectory_tests
   bspline_test.cpp
   stage1_test.cpp
+  stage1_speed_test.cpp
   stage1_derivatives_test.cpp
   poly7_test.cpp
   csv_trajectory_test.cpp
