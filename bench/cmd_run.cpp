@@ -396,8 +396,14 @@ int run_run(const RunArgs& args_in) {
                args.start_for_seconds;
   };
   std::atomic<std::size_t> started{0};
+  // A run file that cannot be written (a full disk, a lost mount) stops the sitting: no run starts after
+  // it, since none could be stored; the runs in flight finish and are stored if they can be.
+  std::atomic<bool> store_failed{false};
+  std::string store_error;
+  std::atomic<std::size_t> lost{0};
   auto worker = [&] {
     for (std::size_t k = queue.next(pending.size()); k < pending.size(); k = queue.next(k)) {
+      if (store_failed) break;
       // Run k is left for a later sitting. If it is a serialised one, the queue keeps counting it in
       // flight, which would hold back the other serialised runs; that is harmless only because the time
       // stays over, so every worker stops at its next run.
@@ -412,7 +418,18 @@ int run_run(const RunArgs& args_in) {
       try {
         std::unique_ptr<Solver> solver = solvers.make(suite.solvers[run.solver].spec);
         const Result r = solve_seeded(*solver, problem.model, problem.budget, suite.seed, run.repetition);
-        save_json(run_json(suite, run, r, in_flight), run_file_path(out, run).string());
+        try {
+          save_json(run_json(suite, run, r, in_flight), prepare_run_file(out, run).string());
+        } catch (const InputError& e) {
+          {
+            const std::lock_guard lock(errors_mutex);
+            if (!store_failed) store_error = e.what();
+          }
+          store_failed = true;
+          ++lost;
+          progress.finished(run, suite, nullptr, e.what());
+          continue;
+        }
         if (r.status != Status::failure) ++usable;
         progress.finished(run, suite, &r, "");
         sitting->run_finished(true);
@@ -436,8 +453,20 @@ int run_run(const RunArgs& args_in) {
   }
   progress.end();
   const std::size_t not_started = pending.size() - started;
+  if (store_failed) {
+    // The sitting record may not be writable either; the message below is what counts.
+    try {
+      if (sitting) sitting->end(not_started);
+    } catch (const std::exception&) {
+    }
+    std::fprintf(stderr,
+                 "tunebench: error: run: cannot store a run in '%s': %s; stopped: %zu run%s not started, %zu computed "
+                 "but not stored; every stored run is kept: free the space and complete the campaign with `tunebench "
+                 "run SUITE --out %s --resume`\n",
+                 out.c_str(), store_error.c_str(), not_started, not_started == 1 ? "" : "s", lost.load(), out.c_str());
+  }
   if (sitting) sitting->end(not_started);
-  if (not_started > 0) {
+  if (not_started > 0 && !store_failed) {
     std::fprintf(stderr, "run: --start-for %g s elapsed: %zu run%s not started, left for `--resume`\n",
                  args.start_for_seconds, not_started, not_started == 1 ? "" : "s");
   }
@@ -459,11 +488,13 @@ int run_run(const RunArgs& args_in) {
                  "run: %zu runs failed with an error and wrote no file; the others are kept (--resume retries them)\n",
                  errors.size());
   }
-  // Exit 3 when this process ran something and none of it gave a usable point.
-  const int local = !errors.empty() ? 1 : (started > 0 && usable == 0 ? 3 : 0);
-  // Every rank has finished its runs once this returns (a barrier); 1 anywhere wins over 3.
-  const int worst = max_over_ranks(dist, local == 1 ? 2 : local == 3 ? 1 : 0);
+  // Exit 2 when a run could not be stored (the output the user asked for cannot be written), 1 when a
+  // run failed with an error, 3 when this process ran something and none of it gave a usable point.
+  const int local = store_failed ? 2 : !errors.empty() ? 1 : (started > 0 && usable == 0 ? 3 : 0);
+  // Every rank has finished its runs once this returns (a barrier); 2 anywhere wins over 1, 1 over 3.
+  const int worst = max_over_ranks(dist, local == 2 ? 3 : local == 1 ? 2 : local == 3 ? 1 : 0);
   if (!root) return local;
+  if (worst == 3) return 2;
   if (worst == 2) return 1;
   std::size_t all_complete = 0;
   for (const auto& r : suite.runs) all_complete += run_complete(out, suite, r) ? 1 : 0;

@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
+#include "bench/suite.hpp"
 #include "core/input_text.hpp"
 #include "core/options.hpp"
 
@@ -108,18 +110,37 @@ void read_run_file(const nlohmann::json& run_file, RunRow& r) {
   }
 }
 
-/// The files DIR/*.json in name order, leaving out hidden ones (the temporary files of core/output_file);
-/// none when DIR does not exist.
+/// The entries DIR/*.json in name order, leaving out hidden ones (the temporary files of
+/// core/output_file) and folders; symbolic links included (the caller refuses them); none when DIR does
+/// not exist.
 std::vector<fs::path> json_files(const fs::path& dir) {
   std::vector<fs::path> files;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return files;
   for (const auto& e : fs::directory_iterator(dir)) {
     const auto name = e.path().filename().string();
-    if (e.is_regular_file() && e.path().extension() == ".json" && name[0] != '.') files.push_back(e.path());
+    if ((e.is_symlink() || e.is_regular_file()) && e.path().extension() == ".json" && name[0] != '.') {
+      files.push_back(e.path());
+    }
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+/// A run file must be a regular file inside the store: a missing one, or a symbolic link (which could
+/// point anywhere), is an error naming it.
+void check_run_file(const fs::path& f, const std::string& run_id, const std::string& where) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(f, ec);
+  if (ec || !fs::exists(st)) {
+    throw InputError("report: " + where + ": the run file " + quote_input(f.string()) + " of run " + run_id +
+                     " is missing");
+  }
+  if (!fs::is_regular_file(st)) {
+    throw InputError("report: " + quote_input(f.string()) + " is " +
+                     (fs::is_symlink(st) ? "a symbolic link" : "not a regular file") +
+                     "; a store's run files are regular files inside it (not read)");
+  }
 }
 
 /// DIR/sittings/*.json. A file that is not a sitting record is named in `unreadable` (and on stderr) and
@@ -127,6 +148,13 @@ std::vector<fs::path> json_files(const fs::path& dir) {
 std::vector<SittingRow> load_sittings(const fs::path& root, std::vector<std::string>& unreadable) {
   std::vector<SittingRow> out;
   for (const auto& f : json_files(root / "sittings")) {
+    std::error_code lec;
+    if (!fs::is_regular_file(fs::symlink_status(f, lec))) {
+      std::fprintf(stderr, "report: warning: %s is not a regular file (not read); left out of the campaign cost\n",
+                   quote_input(f.string()).c_str());
+      unreadable.push_back(f.filename().string());
+      continue;
+    }
     const std::string where = quote_input(f.string());
     nlohmann::json j;
     std::string problem;
@@ -186,6 +214,7 @@ Store load_store(const std::string& dir) {
   }
   s.expected_runs = s.manifest["suite"].value("runs", std::size_t{0});
   const fs::path jsonl = root / "runs.jsonl";
+  std::set<std::string> seen;
   if (fs::is_regular_file(jsonl, ec)) {
     s.complete = true;
     std::istringstream lines(read_file_text(jsonl));
@@ -197,17 +226,32 @@ Store load_store(const std::string& dir) {
       const std::string where = quote_input(jsonl.string()) + " line " + std::to_string(n);
       const auto j = parse_json(line, where);
       RunRow r = row_from_json(j, where);
-      const fs::path run_file = root / "runs" / (r.run_id + ".json");
-      if (!fs::is_regular_file(run_file, ec)) {
-        throw InputError("report: " + where + ": its run file " + quote_input(run_file.string()) + " is missing");
+      if (!is_run_id(r.run_id)) {
+        throw InputError("report: " + where + ": run_id " + quote_input(r.run_id) +
+                         " is not a run id (16 hex digits naming a file in runs/)");
       }
-      read_run_file(parse_json(read_file_text(run_file), quote_input(run_file.string())), r);
+      const fs::path run_file = root / "runs" / (r.run_id + ".json");
+      check_run_file(run_file, r.run_id, where);
+      const auto file = parse_json(read_file_text(run_file), quote_input(run_file.string()));
+      if (file.value("run_id", "") != r.run_id) {
+        throw InputError("report: " + quote_input(run_file.string()) + " holds run " +
+                         quote_input(file.value("run_id", "")) + ", not run " + r.run_id + " of " + where);
+      }
+      if (!seen.insert(r.run_id).second) throw InputError("report: " + where + ": run " + r.run_id + " is listed twice");
+      read_run_file(file, r);
       s.runs.push_back(std::move(r));
     }
   } else {
     for (const auto& f : json_files(root / "runs")) {
+      const std::string stem = f.stem().string();
+      if (!is_run_id(stem)) continue;  // not a run file of the store (a run file is named <run id>.json)
+      check_run_file(f, stem, "runs/");
       const auto j = parse_json(read_file_text(f), quote_input(f.string()));
       RunRow r = row_from_json(j, quote_input(f.string()));
+      if (r.run_id != stem) {
+        throw InputError("report: " + quote_input(f.string()) + " holds run " + quote_input(r.run_id) +
+                         ": a run file is named after its run (copied or renamed by hand?)");
+      }
       read_run_file(j, r);
       s.runs.push_back(std::move(r));
     }

@@ -1,6 +1,10 @@
 #include "bench/run_store.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <set>
 
 #include "bench/build_info.hpp"
@@ -64,9 +68,11 @@ std::vector<std::string> metric_names(const Suite& suite) {
   return names;
 }
 
-void write_manifest(const fs::path& dir, const nlohmann::json& manifest) {
-  write_text_file(dir / "manifest.json", manifest.dump(2) + "\n");
+void write_manifest_to(const fs::path& path, const nlohmann::json& manifest) {
+  write_text_file(path, manifest.dump(2) + "\n");
 }
+
+void write_manifest(const fs::path& dir, const nlohmann::json& manifest) { write_manifest_to(dir / "manifest.json", manifest); }
 
 }  // namespace
 
@@ -91,7 +97,16 @@ nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& r
 bool run_complete(const fs::path& dir, const Suite& suite, const SuiteRun& run, std::string* problem) {
   const fs::path path = run_file_path(dir, run);
   std::error_code ec;
-  if (!fs::exists(path, ec)) return false;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (ec || !fs::exists(st)) return false;
+  if (!fs::is_regular_file(st)) {
+    if (problem) {
+      *problem = quote_input(path.string(), 300) + " is " +
+                 (fs::is_symlink(st) ? "a symbolic link" : "not a regular file") +
+                 ", not a run file of this store: the run is redone and the entry replaced";
+    }
+    return false;
+  }
   try {
     const nlohmann::json j = load_json(path.string());
     const bool match = j.is_object() && j.value("run_id", "") == run.id && j.value("suite_hash", "") == suite.hash &&
@@ -105,6 +120,20 @@ bool run_complete(const fs::path& dir, const Suite& suite, const SuiteRun& run, 
     if (problem) *problem = e.what();
     return false;
   }
+}
+
+fs::path prepare_run_file(const fs::path& dir, const SuiteRun& run) {
+  const fs::path path = run_file_path(dir, run);
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
+    if (fs::is_directory(st)) {
+      throw InputError("run: " + quote_input(path.string(), 300) + " is a folder, not a run file; remove it");
+    }
+    fs::remove(path, ec);  // a symbolic link: the link goes, its target is left alone
+    if (ec) throw InputError("run: cannot remove " + quote_input(path.string(), 300) + ": " + ec.message());
+  }
+  return path;
 }
 
 nlohmann::json make_manifest(const Suite& suite, const std::string& suite_text, const std::string& command) {
@@ -121,41 +150,73 @@ nlohmann::json make_manifest(const Suite& suite, const std::string& suite_text, 
   return m;
 }
 
+namespace {
+
+// The manifest at `path` checked against this suite (the store exists).
+void check_existing_manifest(const fs::path& dir, const fs::path& manifest_path, const Suite& suite,
+                             bool continue_existing) {
+  const nlohmann::json old = load_json(manifest_path.string());
+  if (!old.is_object() || !old.contains("suite")) {
+    throw InputError("run: '" + manifest_path.string() + "' is not a run-store manifest (no key 'suite')");
+  }
+  if (old["suite"] != suite.canonical) {
+    std::string what;
+    for (const auto& c : suite_changes(old["suite"], suite.canonical)) what += "\n  " + c;
+    throw InputError("run: '" + dir.string() + "' holds a campaign of another suite (hash " +
+                     old.value("suite_hash", "?") + ", this suite " + suite.hash + "); " +
+                     (continue_existing ? "it cannot be resumed with this suite" : "refusing to mix them") +
+                     ". What changed:" + what + "\nRun the changed suite with another --out, or restore the suite.");
+  }
+  if (!continue_existing) {
+    throw InputError("run: '" + dir.string() +
+                     "' already holds this campaign; add --resume to complete it, or give another --out");
+  }
+}
+
+// True when the folder holds nothing but hidden entries (the temporary files of core/output_file,
+// e.g. another shard's manifest being written).
+bool holds_only_hidden(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().rfind('.', 0) != 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void open_store(const fs::path& dir, const Suite& suite, const nlohmann::json& manifest, bool continue_existing) {
   std::error_code ec;
   const fs::path manifest_path = dir / "manifest.json";
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) throw InputError("run: --out '" + dir.string() + "' exists and is not a folder");
-    if (fs::exists(manifest_path, ec)) {
-      const nlohmann::json old = load_json(manifest_path.string());
-      if (!old.is_object() || !old.contains("suite")) {
-        throw InputError("run: '" + manifest_path.string() + "' is not a run-store manifest (no key 'suite')");
-      }
-      if (old["suite"] != suite.canonical) {
-        std::string what;
-        for (const auto& c : suite_changes(old["suite"], suite.canonical)) what += "\n  " + c;
-        throw InputError("run: '" + dir.string() + "' holds a campaign of another suite (hash " +
-                         old.value("suite_hash", "?") + ", this suite " + suite.hash + "); " +
-                         (continue_existing ? "it cannot be resumed with this suite" : "refusing to mix them") +
-                         ". What changed:" + what +
-                         "\nRun the changed suite with another --out, or restore the suite.");
-      }
-      if (!continue_existing) {
-        throw InputError("run: '" + dir.string() +
-                         "' already holds this campaign; add --resume to complete it, or give "
-                         "another --out");
-      }
-      create_output_folder(dir / "runs");
-      return;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw InputError("run: --out '" + dir.string() + "' exists and is not a folder");
+  }
+  if (fs::exists(manifest_path, ec)) {
+    check_existing_manifest(dir, manifest_path, suite, continue_existing);
+    create_output_folder(dir / "runs");
+    return;
+  }
+  if (fs::exists(dir, ec) && !holds_only_hidden(dir)) {
+    throw InputError("run: --out '" + dir.string() +
+                     "' is a folder that holds no run store (no manifest.json) and is not empty; refusing to write "
+                     "into it: give another --out");
+  }
+  // A new store. The manifest comes first and is created exclusively (written under a name of this
+  // process, then linked to manifest.json, which fails when it exists): of shards started together,
+  // exactly one creates the store and the others find its manifest and check it as an existing one.
+  create_output_folder(dir);
+  const fs::path mine = dir / (".manifest.json.new-" + std::to_string(::getpid()));
+  write_manifest_to(mine, manifest);
+  const int linked = ::link(mine.c_str(), manifest_path.c_str());
+  const int link_errno = errno;
+  fs::remove(mine, ec);
+  if (linked != 0) {
+    if (link_errno != EEXIST) {
+      throw InputError("run: cannot create " + quote_input(manifest_path.string()) + ": " + std::strerror(link_errno));
     }
-    if (!fs::is_empty(dir, ec)) {
-      throw InputError("run: --out '" + dir.string() +
-                       "' is a folder that holds no run store (no manifest.json) and is not empty; refusing to write "
-                       "into it: give another --out");
-    }
+    check_existing_manifest(dir, manifest_path, suite, continue_existing);
   }
   create_output_folder(dir / "runs");
-  write_manifest(dir, manifest);
 }
 
 std::vector<std::string> runs_csv_columns(const Suite& suite) {

@@ -34,7 +34,14 @@ nlohmann::json run_json(const Suite& suite, const SuiteRun& run, const Result& r
 /// True when the run's file exists, parses and is the file of this run (run_id, problem, solver,
 /// repetition and suite_hash match). A file that exists but is not (damaged by hand, or of another
 /// suite) is reported through `problem` and counts as missing.
+/// A symbolic link in runs/ is never a run file (the store writes regular files only): it counts as
+/// missing, is not read, and prepare_run_file() removes it, so that nothing outside the store is read
+/// or written through it.
 bool run_complete(const fs::path& dir, const Suite& suite, const SuiteRun& run, std::string* problem = nullptr);
+
+/// Makes the run's file path writable inside the store: removes a symbolic link (or anything that is not
+/// a regular file) in its place. Returns the path.
+fs::path prepare_run_file(const fs::path& dir, const SuiteRun& run);
 
 /// The manifest of a new campaign.
 nlohmann::json make_manifest(const Suite& suite, const std::string& suite_text, const std::string& command);

@@ -280,6 +280,14 @@ std::string hex16(std::uint64_t v) {
   return buf;
 }
 
+bool is_run_id(std::string_view text) {
+  if (text.size() != 16) return false;
+  for (const char c : text) {
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  }
+  return true;
+}
+
 std::string run_id(const std::string& problem_spec, const std::string& solver_spec, std::uint64_t seed,
                    std::uint64_t repetition, const std::string& budget) {
   const std::string key = "tunebench-run-v1\x1f" + problem_spec + "\x1f" + solver_spec + "\x1f" + std::to_string(seed) +

@@ -124,6 +124,9 @@ std::string hex16(std::uint64_t v);
 /// with a larger budget follows the same stream (tunebench solve --seed S --repetition R --budget N).
 std::string run_id(const std::string& problem_spec, const std::string& solver_spec, std::uint64_t seed,
                    std::uint64_t repetition, const std::string& budget);
+/// True for text of the form of run_id(): exactly 16 lowercase hex digits (so that it names a file
+/// inside the store's runs/ folder and nothing else).
+bool is_run_id(std::string_view text);
 
 /// What differs between two canonical suites (empty when equal), one line each, e.g.
 /// "repetitions: 30 -> 10", "solver added: nlopt:...", "problem removed: sphere:dim=2".

@@ -295,16 +295,25 @@ Spec parse_spec(std::string_view text) {
   }
   if (colon == std::string_view::npos) return spec;
   std::string_view rest = text.substr(colon + 1);
-  while (!rest.empty()) {
+  if (trim(rest).empty()) {
+    throw InputError("spec " + quote_input(text) + ": nothing after ':' (expected " + quote_input(spec.name) +
+                     " alone or " + quote_input(spec.name) + ":key=value,...)");
+  }
+  while (true) {
     const auto comma = rest.find(',');
     const std::string item = trim(rest.substr(0, comma));
-    rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-    if (item.empty()) continue;
+    if (item.empty()) {
+      throw InputError("spec " + quote_input(text) + ": an empty key=value (two commas in a row, or a comma at " +
+                       "the start or the end of the options)");
+    }
+    const bool last = comma == std::string_view::npos;
+    rest = last ? std::string_view{} : rest.substr(comma + 1);
     const auto eq = item.find('=');
     if (eq == std::string::npos || trim(std::string_view(item).substr(0, eq)).empty()) {
       throw InputError("spec " + quote_input(text) + ": " + quote_input(item) + " is not of the form key=value");
     }
     spec.options.emplace_back(trim(std::string_view(item).substr(0, eq)), trim(std::string_view(item).substr(eq + 1)));
+    if (last) break;
   }
   return spec;
 }

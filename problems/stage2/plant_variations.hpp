@@ -46,6 +46,9 @@ std::vector<PlantVariation> one_at_a_time(double low = kFactorLow, double high =
 /// A Latin-hypercube sample of n points on [low, high]^5: for every factor, point i lies in stratum
 /// pi(i) of n equal strata (pi a uniform random permutation, Fisher-Yates with tb::Rng::below), at a
 /// uniform position inside it; factors drawn in the order M, beta, Fc, ps, Kv. Labels "lhs 1".."lhs n".
+/// The order of the draws from one tb::Rng(seed), factor by factor: the shuffle of the strata 0..n-1
+/// (i = n-1 down to 1, swap i with below(i + 1)), then the positions of points 0..n-1 in turn,
+/// low + (high - low) / n (pi(i) + uniform01()) (tests/stage2/lhs_reference.py draws them independently).
 std::vector<PlantVariation> latin_hypercube(int n, std::uint64_t seed, double low = kFactorLow,
                                             double high = kFactorHigh);
 

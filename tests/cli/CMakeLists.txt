@@ -300,3 +300,15 @@ add_test(NAME cli.verify_store
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_verify.py $<TARGET_FILE:tunebench>
                  ${CMAKE_CURRENT_BINARY_DIR}/verify_store)
 set_tests_properties(cli.verify_store PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+# Run-store integrity: shards started together, file names and run ids checked by report, symbolic links
+# in runs/ never followed (docs/robustness.md, "Run stores"; a few seconds).
+add_test(NAME cli.store_integrity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_store_integrity.py $<TARGET_FILE:tunebench>
+                 ${CMAKE_CURRENT_BINARY_DIR}/store_integrity)
+set_tests_properties(cli.store_integrity PROPERTIES LABELS smoke TIMEOUT 300)
+# The bad-input corpus (tests/cli/data/bad_inputs.txt): every case exits with its status and a message
+# naming the input.
+add_test(NAME cli.bad_inputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inputs.py $<TARGET_FILE:tunebench>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_inputs.txt ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
+set_tests_properties(cli.bad_inputs PROPERTIES LABELS smoke TIMEOUT 300)

@@ -44,6 +44,15 @@ TEST(ParseSpec, MalformedSpecsAreErrors) {
   EXPECT_THROW(tb::parse_spec(":dim=3"), tb::InputError);
   EXPECT_THROW(tb::parse_spec("sphere:dim"), tb::InputError);
   EXPECT_THROW(tb::parse_spec("sphere:=3"), tb::InputError);
+  // Empty items are errors, not skipped: "sphere:," was silently sphere with its default dim.
+  EXPECT_THROW(tb::parse_spec("sphere:dim=2,,"), tb::InputError);
+  EXPECT_THROW(tb::parse_spec("sphere:,"), tb::InputError);
+  EXPECT_THROW(tb::parse_spec("sphere:,dim=2"), tb::InputError);
+  EXPECT_THROW(tb::parse_spec("sphere:dim=2,,x=1"), tb::InputError);
+  EXPECT_THROW(tb::parse_spec("sphere:"), tb::InputError);
+  EXPECT_THROW(tb::parse_spec("sphere: "), tb::InputError);
+  EXPECT_EQ(tb::parse_spec("sphere:dim=2").options.size(), 1u);
+  EXPECT_EQ(tb::parse_spec("sphere: dim = 2 , x=1").options.size(), 2u);
 }
 
 TEST(OptionBinder, SetsTypedValues) {

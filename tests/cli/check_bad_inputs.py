@@ -1,0 +1,33 @@
+#!/usr/bin/env python3
+"""The bad-input corpus (tests/cli/data/bad_inputs.txt): every case exits with its status and a message
+that names the input.
+
+    check_bad_inputs.py TUNEBENCH CORPUS WORKDIR
+"""
+import os
+import shlex
+import subprocess
+import sys
+
+
+def main():
+    exe, corpus, work = sys.argv[1], sys.argv[2], sys.argv[3]
+    os.makedirs(work, exist_ok=True)
+    failures, n = [], 0
+    for number, line in enumerate(open(corpus), 1):
+        if not line.strip() or line.startswith("#"):
+            continue
+        status, text, args = (part.strip() for part in line.split(" | ", 2))
+        n += 1
+        r = subprocess.run([exe] + shlex.split(args), capture_output=True, text=True, cwd=work, timeout=120)
+        if r.returncode != int(status) or text not in r.stderr:
+            failures.append(f"line {number}: tunebench {args}: exit {r.returncode} (expected {status}), "
+                            f"stderr {r.stderr.strip()[:300]!r} (expected to contain {text!r})")
+    if failures:
+        print("FAILED:\n  " + "\n  ".join(failures))
+        sys.exit(1)
+    print(f"ok: {n} bad inputs refused with their messages")
+
+
+if __name__ == "__main__":
+    main()
