@@ -323,6 +323,13 @@ int run_run(const RunArgs& args_in) {
   opened = broadcast_from_root(dist, opened);
   if (opened != 0) return opened;
   if (!root) open_store(out, suite, manifest, true);
+  if (root) {
+    const std::size_t stale = remove_stale_temporaries(out);
+    if (stale > 0) {
+      std::fprintf(stderr, "run: removed %zu temporary file%s left in the store by interrupted processes\n", stale,
+                   stale == 1 ? "" : "s");
+    }
+  }
 
   const auto mine = shard_runs(suite, args);
   std::vector<const SuiteRun*> pending;

@@ -1,9 +1,11 @@
 #include "bench/run_store.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <set>
 
@@ -134,6 +136,31 @@ fs::path prepare_run_file(const fs::path& dir, const SuiteRun& run) {
     if (ec) throw InputError("run: cannot remove " + quote_input(path.string(), 300) + ": " + ec.message());
   }
   return path;
+}
+
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::size_t removed = 0;
+  for (const fs::path& folder : {dir, dir / "runs", dir / "sittings"}) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(folder, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.empty() || name[0] != '.') continue;
+      std::size_t at = std::string::npos;
+      for (const char* mark : {".tmp-", ".new-"}) {
+        const auto p = name.rfind(mark);
+        if (p != std::string::npos) at = p + 5;
+      }
+      if (at == std::string::npos) continue;
+      const std::string digits = name.substr(at, name.find('-', at) - at);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      const long pid = std::strtol(digits.c_str(), nullptr, 10);
+      if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) {
+        std::error_code rec;
+        if (fs::remove(e.path(), rec)) ++removed;
+      }
+    }
+  }
+  return removed;
 }
 
 nlohmann::json make_manifest(const Suite& suite, const std::string& suite_text, const std::string& command) {

@@ -43,6 +43,11 @@ bool run_complete(const fs::path& dir, const Suite& suite, const SuiteRun& run, 
 /// a regular file) in its place. Returns the path.
 fs::path prepare_run_file(const fs::path& dir, const SuiteRun& run);
 
+/// Removes the temporary files that processes killed while writing left in the store (core/output_file's
+/// ".NAME.tmp-PID-N", and ".manifest.json.new-PID"), in DIR, DIR/runs and DIR/sittings, when no process
+/// with that PID runs; returns how many. (A live process's files are left alone, whoever it is.)
+std::size_t remove_stale_temporaries(const fs::path& dir);
+
 /// The manifest of a new campaign.
 nlohmann::json make_manifest(const Suite& suite, const std::string& suite_text, const std::string& command);
 

@@ -1,6 +1,7 @@
 #include "bench/suite.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -214,8 +215,19 @@ SuiteFile parse_suite_text(std::string_view text, const std::string& source) {
   f.source = source;
   check_keys(root, {"name", "seed", "repetitions", "output", "budget", "problems", "solvers"}, "", errors);
   if (auto s = read_string(root, "name", "name", errors)) {
+    const auto plain = [](const std::string& n) {
+      if (n == "." || n == "..") return false;
+      for (const char c : n) {
+        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.')) return false;
+      }
+      return true;
+    };
     if (s->value.empty() || s->value.size() > 200) {
       errors.add(s->where + ": must be 1 to 200 characters");
+    } else if (!plain(s->value)) {
+      errors.add(s->where + ": " + quote_input(s->value) +
+                 " is not a plain name (letters, digits, '.', '-', '_'; not '.' or '..'): it names the default output "
+                 "folder out/<name> (give `output` for another folder)");
     } else {
       f.name = s->value;
     }

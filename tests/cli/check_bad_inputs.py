@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The bad-input corpus (tests/cli/data/bad_inputs.txt): every case exits with its status and a message
-that names the input.
+that names the input. `{data}` in a case stands for the corpus's folder (input files beside it).
 
     check_bad_inputs.py TUNEBENCH CORPUS WORKDIR
 """
@@ -18,6 +18,7 @@ def main():
         if not line.strip() or line.startswith("#"):
             continue
         status, text, args = (part.strip() for part in line.split(" | ", 2))
+        args = args.replace("{data}", os.path.dirname(os.path.abspath(corpus)))
         n += 1
         r = subprocess.run([exe] + shlex.split(args), capture_output=True, text=True, cwd=work, timeout=120)
         if r.returncode != int(status) or text not in r.stderr:

@@ -9,6 +9,7 @@
    walks out of the store, or a run listed twice is an error (exit 2) naming the file, not a silent count.
 3. A symbolic link planted in runs/ is never followed: `report` refuses it, `run --resume` replaces the
    link by the run's own file and leaves the link's target untouched.
+5. Temporary files that a killed process left in runs/ are removed by --resume (a live process's are kept).
 4. A full disk during `run` (a small tmpfs, where the machine lets this process mount one; else skipped
    with a message): exit 2 naming the file and the reason, no run started after the first failed write,
    and --resume after freeing the space completes the store as one process computes it.
@@ -127,6 +128,20 @@ def main():
     check(open(target).read() == "not a run file\n", "--resume wrote through the symbolic link")
     check(os.path.isfile(victim) and not os.path.islink(victim), "--resume left the link in place")
     check(rows(link) == expected, "the store resumed over a symlink differs from one process's")
+
+    # 5. Temporary files left by a killed process are removed by --resume; a live process's are kept.
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    stale = os.path.join(single, "runs", f".{ids[0]}.json.tmp-{dead.pid}-1")
+    live = os.path.join(single, "runs", f".{ids[0]}.json.tmp-{os.getpid()}-1")
+    for path in (stale, live):
+        open(path, "w").write("{")
+    r = run([exe, "run", suite, "--out", single, "--resume"])
+    check(r.returncode == 0, f"--resume with leftovers: exit {r.returncode}: {r.stderr[-300:]}")
+    check(not os.path.exists(stale), "--resume left a killed process's temporary file")
+    check(os.path.exists(live), "--resume removed a live process's temporary file")
+    check("removed 1 temporary file" in r.stderr, f"--resume does not say it removed the leftover: {r.stderr}")
+    os.remove(live)
 
     # 4. A full disk during `run`: exit 2, no run started after the first failed write, every stored run
     # kept; after the space is freed, --resume completes the store as one process computes it.
