@@ -312,3 +312,12 @@ add_test(NAME cli.bad_inputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bad_inputs.py $<TARGET_FILE:tunebench>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_inputs.txt ${CMAKE_CURRENT_BINARY_DIR}/bad_inputs)
 set_tests_properties(cli.bad_inputs PROPERTIES LABELS smoke TIMEOUT 300)
+# A build without MPI refuses to run under mpirun (each rank would compute the whole campaign): the
+# environment of an mpirun rank is set by hand here (OMPI_COMM_WORLD_SIZE=2), so no MPI is needed.
+if(NOT TUNEBENCH_WITH_MPI)
+  add_test(NAME cli.run_under_mpirun_without_mpi
+           COMMAND ${CMAKE_COMMAND} "-DCMD=${CMAKE_COMMAND};-E;env;OMPI_COMM_WORLD_SIZE=2;$<TARGET_FILE:tunebench>;run;${PROJECT_SOURCE_DIR}/bench/suites/smoke.toml;--out;mpirun_without_mpi"
+                   -DEXIT=2 "-DMATCH=built without MPI.*one of 2 processes under mpirun.*TUNEBENCH_WITH_MPI=ON"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+  set_tests_properties(cli.run_under_mpirun_without_mpi PROPERTIES LABELS smoke)
+endif()
