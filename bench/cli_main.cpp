@@ -46,7 +46,10 @@ int tb::cli_main(int argc, char** argv) {
       ->add_option("--repetition", repetition_text,
                    "repetition index R in [0, 2^64): the run stream of repetition R of a suite (tunebench run)")
       ->capture_default_str();
-  solve->add_option("--budget", budget_text, "maximum objective evaluations (0 = no limit)")->capture_default_str();
+  solve->add_option("--budget", budget_text,
+                    "maximum objective evaluations (0 = no limit; default: the problem's default budget, e.g. 1000 "
+                    "evaluation equivalents for servo.stage2, else no limit)")
+      ->capture_default_str();
   solve->add_option("--max-seconds", max_seconds_text, "wall-time limit [s] (0 = no limit)")->capture_default_str();
   solve->add_option("--target", target_text, "stop once a feasible point reaches this objective value");
   solve
@@ -195,6 +198,7 @@ int tb::cli_main(int argc, char** argv) {
       solve_args.seed = tb::parse_uint64_or_throw(seed_text, "--seed");
       solve_args.repetition = tb::parse_uint64_or_throw(repetition_text, "--repetition");
       solve_args.budget_evaluations = tb::parse_int64_or_throw(budget_text, "--budget");
+      solve_args.budget_given = solve->count("--budget") > 0;
       if (solve_args.budget_evaluations < 0) {
         throw tb::InputError("--budget = " + tb::quote_input(budget_text) + " must be >= 0 (0 = no limit)");
       }

@@ -50,6 +50,9 @@ int run_solve(const SolveArgs& args) {
   budget.max_evaluations = args.budget_evaluations;
   budget.max_seconds = args.max_seconds;
   budget.target = args.target;
+  // Without --budget, the problem's default (an expensive simulation would otherwise run for hours).
+  const double default_budget = args.budget_given ? 0.0 : model.info().default_budget_equivalents;
+  budget.max_evaluation_equivalents = default_budget;
   const Result r = solve_seeded(*solver, model, budget, args.seed, args.repetition, args.threads);
 
   const nlohmann::json j = result_to_json(r, args.seed);
@@ -66,6 +69,10 @@ int run_solve(const SolveArgs& args) {
     std::cout << j.dump(2) << '\n';
   } else {
     print_summary(r, args.seed);
+    if (default_budget > 0.0) {
+      std::printf("budget       %g evaluation equivalents, the problem's default (--budget N to set one, 0 for none)\n",
+                  default_budget);
+    }
     if (!args.save_path.empty() && !save_error) std::printf("saved        %s\n", args.save_path.c_str());
   }
   if (save_error) throw *save_error;

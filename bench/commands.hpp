@@ -21,6 +21,7 @@ struct SolveArgs {
   std::uint64_t seed = 1;
   std::uint64_t repetition = 0;         ///< repetition index of a suite's run (core/seeding.hpp derive_seed)
   std::int64_t budget_evaluations = 0;  ///< 0: no evaluation limit beyond the solver's own
+  bool budget_given = false;            ///< --budget was given; else the problem's default budget applies
   double max_seconds = 0.0;
   std::optional<double> target;
   int threads = 1;  ///< threads of batch evaluations (RunContext::threads)

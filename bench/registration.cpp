@@ -132,7 +132,9 @@ void register_bundled_problems(ProblemRegistry& r) {
   r.add(std::move(stage1));
   auto stage2 = make_entry<AnyModel, stage2::Stage2Options>(
       "problem", "servo.stage2",
-      "paper stage 2: gains (Kp, Kd, lambda) of the cascade controller; minimise the RMS tracking error [m]",
+      "paper stage 2: gains (Kp, Kd, lambda) of the cascade controller; minimise the RMS tracking error [m]; "
+      "default budget (solve without --budget) " + std::to_string(static_cast<int>(stage2::kDefaultBudgetEquivalents)) +
+          " evaluation equivalents",
       [](const stage2::Stage2Options& o) {
         std::shared_ptr<const traj::Trajectory> ref;
         if (o.trajectory == "poly7") {

@@ -46,6 +46,9 @@ struct ProblemInfo {
   /// the handle still reports the violation of every point. Stage 2: a diverged run's unreached samples
   /// count as an error of the stroke, and the stability constraint measures the same thing.
   bool residuals_cover_constraints = false;
+  /// The budget `tunebench solve` uses when none is given [evaluation equivalents] (0: no limit), so
+  /// that a user's first run of an expensive problem ends; stage 2: 1000, the headline study's.
+  double default_budget_equivalents = 0.0;
   std::vector<std::string> metric_names;  ///< names of Evaluation::metrics, in order (units in the name)
   /// Names of the final metrics (HasFinalMetrics): measured once at the end of a run, at its best
   /// point, outside the budget (e.g. a tuned controller scored on held-out plants). Empty: none.

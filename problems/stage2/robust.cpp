@@ -135,6 +135,7 @@ RobustStage2Model::RobustStage2Model(Stage2Options options, std::shared_ptr<cons
     plants_.push_back(vary(options_.servo.plant, v));
   }
   info_.derivative_cost = 1.4;  // per plant as for Stage2Model: every plant costs one simulation either way
+  info_.default_budget_equivalents = kDefaultBudgetEquivalents;
 }
 
 void RobustStage2Model::combine(const std::vector<servo::SimResult>& runs, Evaluation& out, std::size_t* worst) const {

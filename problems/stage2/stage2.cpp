@@ -143,6 +143,7 @@ Stage2Model::Stage2Model(Stage2Options options, std::shared_ptr<const traj::Traj
   // against 802 us): bench/benchmarks/servo_benchmark, BM_Gradient_Poly7_Empirical against BM_Cycle_Poly7_Empirical.
   info_.derivative_cost = 1.4;
   info_.computes_in_lane_pool = true;  // every evaluation is servo::simulate*()
+  info_.default_budget_equivalents = kDefaultBudgetEquivalents;
 }
 
 servo::SimResult Stage2Model::simulate(std::span<const double> x, bool record_series) const {

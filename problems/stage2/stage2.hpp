@@ -74,6 +74,9 @@ struct Stage2Options {
 };
 
 const std::vector<std::string>& stage2_metric_names();
+/// The default budget of every stage-2 problem (ProblemInfo::default_budget_equivalents) [evaluation
+/// equivalents]: the headline study's (bench/suites/study.toml).
+inline constexpr double kDefaultBudgetEquivalents = 1000.0;
 
 /// The gains at x = (Kp, Kd, lambda).
 servo::Gains gains_at(std::span<const double> x);
