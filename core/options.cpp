@@ -198,11 +198,17 @@ void OptionBinder::add_choice(std::string key, std::string& ref, std::vector<std
 void OptionBinder::add_preset(std::string key, std::vector<std::string> choices,
                               std::function<void(const std::string&)> apply, std::string doc) {
   const std::string ctx = context_;
+  // "none" (no preset, the options keep their values) is always accepted: it is what the listings show
+  // for a preset not given, so a listed configuration reads back.
   auto current = std::make_shared<std::string>("none");
-  const std::string type = "one of " + join(choices, "|");
+  const std::string type = "one of none|" + join(choices, "|");
   entries_.push_back({key, type, std::move(doc), true,
                       [ctx, key, choices, apply, current](std::string_view text) {
                         const std::string s = trim(text);
+                        if (s == "none") {
+                          *current = s;
+                          return;
+                        }
                         for (const auto& c : choices) {
                           if (c == s) {
                             apply(s);
@@ -211,7 +217,7 @@ void OptionBinder::add_preset(std::string key, std::vector<std::string> choices,
                           }
                         }
                         throw InputError(ctx + ": option '" + key + "' = " + quote_input(s) +
-                                         " is not allowed; allowed: " + join(choices, ", "));
+                                         " is not allowed; allowed: none, " + join(choices, ", "));
                       },
                       [current] { return *current; }, false, std::nullopt});
 }

@@ -65,7 +65,8 @@ class OptionBinder {
   /// part of canonical(): the fields it sets are listed under their own keys. Keys apply in the order
   /// given, so a later plant.M overrides an earlier rig.M.
   void add_shared(std::string key, std::vector<double*> refs, std::string doc, Range range = {});
-  /// A key that, when set, runs an action before all other keys are applied (e.g. preset=paper).
+  /// A key that, when set, runs an action before all other keys are applied (e.g. preset=paper). The
+  /// value "none" (what listings show when no preset is given) is always accepted and does nothing.
   void add_preset(std::string key, std::vector<std::string> choices, std::function<void(const std::string&)> apply,
                   std::string doc);
 

@@ -5,12 +5,28 @@ function(tunebench_cli_test name exit match)
                    -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 endfunction()
 
-tunebench_cli_test(list_solvers 0 "firefly:preset=none,variant=sequential" list solvers)
-tunebench_cli_test(list_problems 0 "pressure_vessel:discrete=false" list problems)
+# Value checks (tests/cli/check_values.py): the printed values against independent expectations (hand
+# computations, published optima, the independent SciPy model of tests/reference, a SciPy TCH spline,
+# central differences, another command), each with the original test's pattern as well.
+set(values_json ${PROJECT_SOURCE_DIR}/tests/reference/values.json)
+function(tunebench_value_test name check)
+  add_test(NAME cli.${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_values.py ${check} $<TARGET_FILE:tunebench> ${ARGN}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+# list solvers: the six families of docs/solvers.md in order; each listed line (its defaults) runs the
+# same run as the bare name, within a tiny budget; pagmo's description names the 16 algorithms of the docs.
+# (It fails while the listing shows firefly's default as preset=none, a value `solve` refuses: "allowed: paper".)
+tunebench_value_test(list_solvers list-solvers)
+# list problems: the twelve names of docs/classic-problems.md and the servo stages; each listed spec
+# evaluated at a point with a known value (hand values, published optima at their minimisers, the SciPy
+# TCH spline, values.json for stage 2 on poly7); the quoted optima are the published ones.
+tunebench_value_test(list_problems list-problems ${values_json})
 tunebench_cli_test(solve_json 0 "\"status\": \"success\".*\"stop_reason\": \"max_generations\""
                    solve --problem sphere:dim=3 --solver firefly:max_generations=20 --seed 1 --json)
-tunebench_cli_test(solve_summary_budget 0 "stop reason  max_evaluations"
-                   solve --problem spring --solver firefly --seed 2 --budget 500)
+# --budget 500: the summary's evaluations are the JSON's and the budget; f and the constraints recomputed
+# from the spring's formulas at x, f not below the known optimum.
+tunebench_value_test(solve_summary_budget solve-budget)
 # The saved result is opened and checked: f against the sphere's definition at the saved x, the trace.
 add_test(NAME cli.solve_save
          COMMAND bash -c "rm -f solve_save.json && '$<TARGET_FILE:tunebench>' solve --problem sphere:dim=2 --solver firefly:max_generations=5 --save solve_save.json && /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.py' solve-save solve_save.json"
@@ -34,8 +50,9 @@ tunebench_cli_test(paper_bad_seeds 2 "seeds" paper --seeds 0 --out paper_bad)
 tunebench_cli_test(paper_bad_solver 2 "unknown solver 'nosuch'" paper --solver nosuch --out paper_bad2)
 
 # simulate / trajectory / table1 (issues 3 and 4): outputs and errors.
-tunebench_cli_test(simulate_json 0 "\"max_error_m\".*\"rms_error_m\".*\"sim_seconds\""
-                   simulate --trajectory poly7 --gains 200,5000,150 --json)
+# The JSON's keys, and its metrics for the empirical and the optimised gains against the independent SciPy
+# model (tests/reference/values.json) within the paper box's 1e-4; 6001 samples.
+tunebench_value_test(simulate_json simulate-json ${values_json} ${PROJECT_SOURCE_DIR}/tests/reference/cases.json)
 # The CSV is parsed: one row per sample, t = k Ts, y_d against the poly7 definition, e = y - y_d, and
 # the RMS and max of its columns against the JSON metrics of the same run.
 add_test(NAME cli.simulate_csv
@@ -58,8 +75,10 @@ tunebench_cli_test(trajectory_poly7_json 0 "\"max_abs_v_ms\": 0.065625" trajecto
 tunebench_cli_test(trajectory_bad_h 2 "expected 17" trajectory --h 1,2)
 tunebench_cli_test(trajectory_nonpositive_h 2 "h\\[0\\]"
                    trajectory --h -1,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35,0.35)
-tunebench_cli_test(table1_uniform 0 "Max acceleration"
-                   table1 --h 0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826,0.35294117647058826 --out table1_out)
+# table1 --h 6/17 x 17: the poly7 column against its analytic peaks (0.065625 m/s, 0.06/4 * 420/(25 sqrt 5)
+# m/s^2, 0.16 m) and values.json's simulated flows; the TCH column, `trajectory --h` and its CSV against
+# a SciPy spline of the uniform timing (clamped ends, 17 x 6/17 s total time).
+tunebench_value_test(table1_uniform table1-uniform ${values_json} table1_out)
 
 # `tunebench paper` with its defaults reproduces the committed results/paper (Tables I and II) within
 # 1e-4 relative, the accuracy the simulation claims in the paper's box, and the README shows the
@@ -69,21 +88,28 @@ add_test(NAME cli.paper_reproduces_committed_results
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(cli.paper_reproduces_committed_results PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
 # Gradient solvers and adapters (issue 9): the evaluate command, the NLopt algorithm list, refusals.
-tunebench_cli_test(list_solvers_nlopt_algorithms 0 "algorithm  \\(one of GN_DIRECT\\|.*LD_SLSQP.*\\|GN_ESCH"
-                   list solvers --details)
-tunebench_cli_test(list_problems_features 0 "servo.stage1.*\\[derivatives\\]" list problems)
+# --details: NLopt's algorithms are NLopt 2.7.1's enum (nlopt.h) without LD_LBFGS_NOCEDAL (43), pagmo's the
+# docs' 16; every one of them runs on sphere within a budget of 40, f = sum x^2 at its answer.
+tunebench_value_test(list_solvers_nlopt_algorithms list-algorithms /usr/include/nlopt.h)
+# [derivatives] on every problem, [residuals] on sphere, rosenbrock, servo.stage2 (the docs); evaluate
+# uses the model's gradient on each, Ceres runs on the [residuals] ones and refuses others.
+tunebench_value_test(list_problems_features list-features)
 tunebench_cli_test(evaluate_gradient_json 0 "\"f\": 16.0.*\"derivatives\": \"model.*\"gradient\": \\[[^]]*12.0"
                    evaluate --problem hs071 --x 1,5,5,1 --gradient --json)
 # Stage 2's gradient comes from the model (AD through the simulation); the finite-difference fallback
 # for models without derivatives is covered by the core unit tests.
-tunebench_cli_test(evaluate_stage2_gradient 0 "derivatives  model \\(evaluate_with_derivatives\\)"
-                   evaluate --problem servo.stage2:trajectory=poly7 --x 200,4000,150 --gradient)
+# The model's gradient at (200, 4000, 150) against central differences of f from `evaluate` at x +- h e_i
+# (h = 1e-4 and 2e-4 x_i, within 1e-6 relative; the justification is in check_values.py).
+tunebench_value_test(evaluate_stage2_gradient stage2-gradient)
 tunebench_cli_test(evaluate_out_of_bounds 2 "N_coils = 16 is outside its bounds \\[2, 15\\]"
                    evaluate --problem spring --x 0.05,0.3,16)
 tunebench_cli_test(evaluate_wrong_count 2 "2 values, but problem 'hs071' has 4 variables" evaluate --problem hs071 --x 1,2)
-tunebench_cli_test(solve_ipopt 0 "Ipopt Solve_Succeeded" solve --problem hs071 --solver ipopt:start=problem)
-tunebench_cli_test(solve_epigraph_slsqp 0 "status       success"
-                   solve --problem servo.stage1:form=epigraph --solver nlopt:algorithm=LD_SLSQP --seed 1)
+# HS071 by Ipopt: f* = 17.0140173 and x* = (1, 4.7429994, 3.8211503, 1.3794082) (Hock & Schittkowski),
+# f and the constraints recomputed at x.
+tunebench_value_test(solve_ipopt solve-ipopt)
+# Stage 1's epigraph form by SLSQP: sum h = 6 s, the bounds and limits through `trajectory --h`, and s
+# the max-form objective there and on a SciPy spline of the durations (within 1e-6).
+tunebench_value_test(solve_epigraph_slsqp epigraph-slsqp)
 tunebench_cli_test(error_nlopt_no_constraints 2 "equality constraints: LN_COBYLA"
                    solve --problem hs071 --solver nlopt:algorithm=LD_LBFGS)
 tunebench_cli_test(error_ceres_no_residuals 2 "which Ceres serves: sphere, rosenbrock, servo.stage2"
@@ -173,7 +199,8 @@ tunebench_cli_test(input_stage1_file_sum_off 2 "not a usable TCH timing: its dur
                    table1 --from ${data}/stage1_sum_off.json --out table1_sum_off)
 tunebench_cli_test(input_stage1_file_warning_only 0 "feasible +no.*warning: .*its status is 'infeasible'"
                    trajectory --from ${data}/stage1_infeasible.json)
-tunebench_cli_test(input_stage1_file_usable 0 "feasible +yes" trajectory --from ${data}/stage1_success.json)
+# The file's durations give, through `trajectory --h` and a SciPy spline, the f and metrics stored in it.
+tunebench_value_test(input_stage1_file_usable stage1-file ${data}/stage1_success.json)
 tunebench_cli_test(input_gains_nan 2 "--gains: value 1 = 'nan' is not finite" simulate --gains nan,5000,150)
 tunebench_cli_test(input_gains_inf 2 "--gains: value 3 = 'inf' is not finite" simulate --gains 200,5000,inf)
 tunebench_cli_test(input_gains_negative 2 "--gains: Kd \\[N s/m\\] = -5000 must be >= 0" simulate --gains 200,-5000,150)
@@ -261,12 +288,16 @@ add_test(NAME cli.study_report_current
 set_tests_properties(cli.study_report_current PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
 
 # The shipped suites resolve (every problem builds, every solver fits, pagmo included): --dry-run lists
-# their runs (problems x solvers x 30 repetitions) without running them.
-tunebench_cli_test(suite_paper_resolves 0 "30 repetitions: 570 runs" run ${PROJECT_SOURCE_DIR}/bench/suites/paper.toml --dry-run)
-tunebench_cli_test(suite_study_resolves 0 "30 repetitions: 2490 runs" run ${PROJECT_SOURCE_DIR}/bench/suites/study.toml --dry-run)
+# their runs without running them; the counts, and the runs listed in order, against the problems x
+# solvers x repetitions of the TOML file itself (read with tomllib).
+foreach(suite paper study classic pagmo)
+  tunebench_value_test(suite_${suite}_resolves suite ${PROJECT_SOURCE_DIR}/bench/suites/${suite}.toml)
+endforeach()
 # robustness: the held-out set's 31 plants, the nominal one first; bad gains are input errors.
-tunebench_cli_test(robustness_text 0 "nominal .*M x0.7.*Kv x1.3.*lhs 20.*diverged +[0-9]+ of 31"
-                   robustness --trajectory poly7 --gains 200,5000,150)
+# Its text and JSON: the 31 plants and their factors; nominal = `simulate` bit for bit (and values.json);
+# mean, worst and the diverged count recomputed from the plants; a diverged plant's f by the stroke rule
+# and against `simulate` of that plant (gains near the stability edge, at fixed substeps).
+tunebench_value_test(robustness_text robustness ${values_json})
 tunebench_cli_test(robustness_bad_gains 2 "--gains: expected KP,KD,LAMBDA \\(3 values\\), got 2"
                    robustness --trajectory poly7 --gains 200,5000)
 tunebench_cli_test(robustness_bad_sensor 2 "sensor.noise_y' = -1 is out of range"
@@ -321,3 +352,8 @@ if(NOT TUNEBENCH_WITH_MPI)
                    -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
   set_tests_properties(cli.run_under_mpirun_without_mpi PROPERTIES LABELS smoke)
 endif()
+# Without --budget, solve uses the problem's default budget: 1000 evaluation equivalents for stage 2 (the
+# wide box with Firefly ran for more than 5 minutes without one).
+tunebench_cli_test(solve_default_budget 0 "evaluations  1000 .*budget       1000 evaluation equivalents, the problem's default"
+                   solve --problem servo.stage2:trajectory=poly7 --solver firefly --seed 2)
+set_tests_properties(cli.solve_default_budget PROPERTIES LABELS smoke)
