@@ -18,7 +18,7 @@ namespace {
 
 std::string read_file_text(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError("report: cannot read " + quote_input(p.string()));
+  if (!in) throw InputError("report: cannot read " + quote_input(p.string(), 1000));
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
@@ -133,11 +133,11 @@ void check_run_file(const fs::path& f, const std::string& run_id, const std::str
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(f, ec);
   if (ec || !fs::exists(st)) {
-    throw InputError("report: " + where + ": the run file " + quote_input(f.string()) + " of run " + run_id +
+    throw InputError("report: " + where + ": the run file " + quote_input(f.string(), 1000) + " of run " + run_id +
                      " is missing");
   }
   if (!fs::is_regular_file(st)) {
-    throw InputError("report: " + quote_input(f.string()) + " is " +
+    throw InputError("report: " + quote_input(f.string(), 1000) + " is " +
                      (fs::is_symlink(st) ? "a symbolic link" : "not a regular file") +
                      "; a store's run files are regular files inside it (not read)");
   }
@@ -151,11 +151,11 @@ std::vector<SittingRow> load_sittings(const fs::path& root, std::vector<std::str
     std::error_code lec;
     if (!fs::is_regular_file(fs::symlink_status(f, lec))) {
       std::fprintf(stderr, "report: warning: %s is not a regular file (not read); left out of the campaign cost\n",
-                   quote_input(f.string()).c_str());
+                   quote_input(f.string(), 1000).c_str());
       unreadable.push_back(f.filename().string());
       continue;
     }
-    const std::string where = quote_input(f.string());
+    const std::string where = quote_input(f.string(), 1000);
     nlohmann::json j;
     std::string problem;
     try {
@@ -207,9 +207,9 @@ Store load_store(const std::string& dir) {
     throw InputError("report: " + quote_input(dir) + " is not a run store (no manifest.json; see docs/runner.md)");
   }
   Store s;
-  s.manifest = parse_json(read_file_text(root / "manifest.json"), quote_input((root / "manifest.json").string()));
+  s.manifest = parse_json(read_file_text(root / "manifest.json"), quote_input((root / "manifest.json").string(), 1000));
   if (!s.manifest.contains("suite") || !s.manifest["suite"].is_object() || !s.manifest["suite"].contains("problems")) {
-    throw InputError("report: " + quote_input((root / "manifest.json").string()) +
+    throw InputError("report: " + quote_input((root / "manifest.json").string(), 1000) +
                      " has no suite.problems: not a run store manifest");
   }
   s.expected_runs = s.manifest["suite"].value("runs", std::size_t{0});
@@ -223,7 +223,7 @@ Store load_store(const std::string& dir) {
     while (std::getline(lines, line)) {
       ++n;
       if (line.empty()) continue;
-      const std::string where = quote_input(jsonl.string()) + " line " + std::to_string(n);
+      const std::string where = quote_input(jsonl.string(), 1000) + " line " + std::to_string(n);
       const auto j = parse_json(line, where);
       RunRow r = row_from_json(j, where);
       if (!is_run_id(r.run_id)) {
@@ -232,9 +232,9 @@ Store load_store(const std::string& dir) {
       }
       const fs::path run_file = root / "runs" / (r.run_id + ".json");
       check_run_file(run_file, r.run_id, where);
-      const auto file = parse_json(read_file_text(run_file), quote_input(run_file.string()));
+      const auto file = parse_json(read_file_text(run_file), quote_input(run_file.string(), 1000));
       if (file.value("run_id", "") != r.run_id) {
-        throw InputError("report: " + quote_input(run_file.string()) + " holds run " +
+        throw InputError("report: " + quote_input(run_file.string(), 1000) + " holds run " +
                          quote_input(file.value("run_id", "")) + ", not run " + r.run_id + " of " + where);
       }
       if (!seen.insert(r.run_id).second) throw InputError("report: " + where + ": run " + r.run_id + " is listed twice");
@@ -246,10 +246,10 @@ Store load_store(const std::string& dir) {
       const std::string stem = f.stem().string();
       if (!is_run_id(stem)) continue;  // not a run file of the store (a run file is named <run id>.json)
       check_run_file(f, stem, "runs/");
-      const auto j = parse_json(read_file_text(f), quote_input(f.string()));
-      RunRow r = row_from_json(j, quote_input(f.string()));
+      const auto j = parse_json(read_file_text(f), quote_input(f.string(), 1000));
+      RunRow r = row_from_json(j, quote_input(f.string(), 1000));
       if (r.run_id != stem) {
-        throw InputError("report: " + quote_input(f.string()) + " holds run " + quote_input(r.run_id) +
+        throw InputError("report: " + quote_input(f.string(), 1000) + " holds run " + quote_input(r.run_id) +
                          ": a run file is named after its run (copied or renamed by hand?)");
       }
       read_run_file(j, r);
