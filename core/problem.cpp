@@ -207,6 +207,7 @@ void Problem::finish(EvalRecord& rec, Pass pass, std::span<const double> r) {
   if (in.n_constraints() > 0) ++constraint_evaluations_;
   if (pass == Pass::derivatives) ++gradient_evaluations_;
   rec.index = evaluations_;
+  if (equivalents_sink_) equivalents_sink_->store(evaluation_equivalents(), std::memory_order_relaxed);
 
   if (rec.eval.c.size() != in.n_constraints()) {
     throw std::logic_error("problem '" + in.name + "': model returned " + std::to_string(rec.eval.c.size()) +

@@ -5,6 +5,7 @@
 // (feasibility first) and records the improvement trace. One handle per run: counters never leak
 // between runs.
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -300,6 +301,9 @@ class Problem {
   std::int64_t finite_difference_gradients() const { return finite_difference_gradients_; }
   /// evaluations() + info().derivative_cost * gradient_evaluations(): the cost in evaluate() calls.
   double evaluation_equivalents() const;
+  /// After every recorded evaluation, evaluation_equivalents() is stored into `*sink` (nullptr: nowhere), so
+  /// that another thread can follow the run's progress (the runner's ETA, bench/runner/run_eta.hpp).
+  void publish_equivalents(std::atomic<double>* sink) { equivalents_sink_ = sink; }
   std::int64_t failed_evaluations() const { return failed_evaluations_; }
   /// Evaluations whose simulation diverged (Evaluation::diverged; not counted as failed).
   std::int64_t diverged_evaluations() const { return diverged_evaluations_; }
@@ -339,6 +343,7 @@ class Problem {
   AnyModel model_;
   Budget budget_;
   Observer observer_;
+  std::atomic<double>* equivalents_sink_ = nullptr;
   std::chrono::steady_clock::time_point start_;
   bool started_ = false;
   int threads_ = 1;

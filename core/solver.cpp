@@ -111,8 +111,9 @@ Result solve(Solver& solver, Problem& problem, const RunContext& context) {
 }
 
 Result solve_seeded(Solver& solver, const AnyModel& model, const Budget& budget, std::uint64_t campaign_seed,
-                    std::uint64_t repetition, int threads) {
+                    std::uint64_t repetition, int threads, std::atomic<double>* equivalents_done) {
   Problem problem(model, budget);
+  problem.publish_equivalents(equivalents_done);
   RunContext ctx;
   ctx.threads = threads;
   ctx.seed = derive_seed(campaign_seed, model.info().name, solver.spec(), repetition);

@@ -112,8 +112,9 @@ void check_fits(const Solver& solver, const AnyModel& model);
 Result solve(Solver& solver, Problem& problem, const RunContext& context);
 
 /// The one way a run is seeded: a fresh Problem handle on `model` with `budget`, and the run seed
-/// derive_seed(campaign_seed, problem spec, solver spec, repetition) (core/seeding.hpp).
+/// derive_seed(campaign_seed, problem spec, solver spec, repetition) (core/seeding.hpp). `equivalents_done`,
+/// when given, follows the handle's evaluation equivalents (Problem::publish_equivalents).
 Result solve_seeded(Solver& solver, const AnyModel& model, const Budget& budget, std::uint64_t campaign_seed,
-                    std::uint64_t repetition = 0, int threads = 1);
+                    std::uint64_t repetition = 0, int threads = 1, std::atomic<double>* equivalents_done = nullptr);
 
 }  // namespace tb

@@ -29,10 +29,27 @@ std::string duration_text(double seconds) {
 Progress::Progress(std::size_t total, std::size_t already_done, std::string unit)
     : total_(total), done_before_(already_done), unit_(std::move(unit)), tty_(isatty(2) == 1) {}
 
+double Progress::eta_locked() const {
+  const std::size_t remaining = total_ - std::min(total_, done_before_ + done_);
+  if (remaining == 0) return 0.0;
+  if (estimator_) return estimator_();
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+  return done_ > 0 ? elapsed / static_cast<double>(done_) * static_cast<double>(remaining) : -1.0;
+}
+
+void Progress::set_estimator(std::function<double()> seconds_left) {
+  const std::lock_guard lock(mutex_);
+  estimator_ = std::move(seconds_left);
+}
+
+void Progress::tick() {
+  const std::lock_guard lock(mutex_);
+  if (tty_) draw_locked();
+}
+
 void Progress::draw_locked() {
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  const std::size_t remaining = total_ - std::min(total_, done_before_ + done_);
-  const double eta = done_ > 0 ? elapsed / static_cast<double>(done_) * static_cast<double>(remaining) : -1.0;
+  const double eta = eta_locked();
   const std::size_t done_all = done_before_ + done_;
   constexpr std::size_t kWidth = 30;
   const std::size_t filled = std::min(kWidth, kWidth * done_all / std::max<std::size_t>(total_, 1));
@@ -54,11 +71,7 @@ void Progress::activity(const std::string& what) {
 void Progress::finished(const LogLine& log, const std::string& error, bool log_on_terminal) {
   const std::lock_guard lock(mutex_);
   ++done_;
-  const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-  const std::size_t done_all = done_before_ + done_;
-  const std::size_t remaining = total_ - std::min(total_, done_all);
-  const Step step{done_all, total_,
-                  duration_text(elapsed / static_cast<double>(done_) * static_cast<double>(remaining))};
+  const Step step{done_before_ + done_, total_, duration_text(eta_locked())};
   if (tty_) {
     if (!error.empty()) std::fprintf(stderr, "\r\x1b[K%s\n", error.c_str());
     if (log_on_terminal) std::fprintf(stderr, "\r\x1b[K%s\n", log(step).c_str());

@@ -1,9 +1,10 @@
 #pragma once
 // Progress of a command that takes N steps (the runs of `tunebench run`, the seeds of `tunebench
 // paper`), on stderr. When stderr is a terminal: one bar, redrawn in place, with the elapsed time and
-// an ETA (elapsed / steps finished x steps left, over this invocation's steps: a resumed campaign's
-// earlier runs count as done but not as time). Otherwise (the log of a batch job): one line per
-// finished step, which carries the ETA, and no bar. Thread-safe.
+// an ETA: the estimator's when one is set (`tunebench run`: bench/runner/run_eta.hpp), else elapsed /
+// steps finished x steps left, over this invocation's steps (a resumed campaign's earlier runs count as
+// done but not as time). Otherwise (the log of a batch job): one line per finished step, which carries
+// the ETA, and no bar. Thread-safe.
 
 #include <chrono>
 #include <cstddef>
@@ -37,11 +38,17 @@ class Progress {
   /// One step finished. On a terminal: `error` (when not empty) on a line of its own, the step's log line
   /// too when `log_on_terminal`, then the bar; otherwise the log line `log(step)` (newline added).
   void finished(const LogLine& log, const std::string& error = "", bool log_on_terminal = false);
+  /// The ETA from now on: `seconds_left()` (negative: unknown, shown "?"). Called with the progress's
+  /// mutex held, so it must not call back into this object.
+  void set_estimator(std::function<double()> seconds_left);
+  /// Redraws the bar (a fresh elapsed time and ETA) on a terminal; nothing otherwise.
+  void tick();
   /// Ends the bar's line; call once after the last step.
   void end();
 
  private:
-  void draw_locked();  // the bar, with mutex_ held
+  void draw_locked();         // the bar, with mutex_ held
+  double eta_locked() const;  // [s], negative when unknown; with mutex_ held
 
   using Clock = std::chrono::steady_clock;
   std::mutex mutex_;
@@ -49,6 +56,7 @@ class Progress {
   std::string unit_, activity_;
   bool tty_;
   bool drawn_ = false;
+  std::function<double()> estimator_;
   Clock::time_point start_ = Clock::now();
 };
 

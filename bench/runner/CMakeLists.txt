@@ -1,6 +1,7 @@
 # `tunebench run`: suites (suite.hpp), the queue of runs, the run store and its sittings, MPI ranks.
 add_library(tunebench_runner
   run_command.cpp
+  run_eta.cpp
   run_sitting.cpp
   run_store.cpp
   solver_groups.cpp

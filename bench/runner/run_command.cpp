@@ -25,8 +25,9 @@
 //   with its times, CPU time and counts, so the cost of a campaign resumed over several sittings adds up.
 // - MPI (bench/runner/distributed.hpp): under mpirun the ranks are the shards; rank 0 creates the store and,
 //   after every rank has finished (an allreduce of the exit statuses), assembles the tables.
-// - Progress: a bar with the ETA (elapsed / finished x remaining, over this invocation's runs) when
-//   stderr is a terminal, one line per finished run otherwise (logs of batch jobs).
+// - Progress: a bar redrawn every second when stderr is a terminal, one line per finished run otherwise
+//   (logs of batch jobs); both carry the ETA of bench/runner/run_eta.hpp (the measured CPU time per
+//   evaluation equivalent of each problem x solver pair, and the sitting's CPU time per second).
 
 #include <unistd.h>
 
@@ -34,6 +35,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -42,6 +44,7 @@
 
 #include "bench/runner/run_command.hpp"
 #include "bench/runner/distributed.hpp"
+#include "bench/runner/run_eta.hpp"
 #include "bench/runner/run_sitting.hpp"
 #include "bench/common/progress.hpp"
 #include "bench/common/registration.hpp"
@@ -311,6 +314,20 @@ int run_run(const RunArgs& args_in) {
       pending.push_back(r);
     }
   }
+  // Start order: the first pending run of each problem x solver pair, then the others, both in the
+  // suite's order. The ETA (bench/runner/run_eta.hpp) has then measured every pair early; after that
+  // a problem's runs stay together, so that they share lanes (the pool packs one problem's simulations).
+  {
+    std::vector<char> seen(suite.problems.size() * suite.solvers.size(), 0);
+    std::vector<const SuiteRun*> first, rest;
+    for (const SuiteRun* r : pending) {
+      char& s = seen[r->problem * suite.solvers.size() + r->solver];
+      (s ? rest : first).push_back(r);
+      s = 1;
+    }
+    pending = std::move(first);
+    pending.insert(pending.end(), rest.begin(), rest.end());
+  }
   std::fprintf(stderr, "run: %s: %zu runs%s, %zu already complete, %zu to do on %d thread%s -> %s\n",
                suite.name.c_str(), mine.size(),
                args.shard_count > 1
@@ -370,6 +387,24 @@ int run_run(const RunArgs& args_in) {
            std::chrono::duration<double>(std::chrono::steady_clock::now() - sitting_start).count() >=
                args.start_for_seconds;
   };
+  // The ETA: the measured cost of each problem x solver pair (bench/runner/run_eta.hpp).
+  const int workers = std::min<int>(in_flight, static_cast<int>(std::max<std::size_t>(pending.size(), 1)));
+  std::optional<CampaignEta> eta;
+  {
+    std::vector<std::size_t> pair, problem;
+    std::vector<double> budget_eq;
+    for (const SuiteRun* r : pending) {
+      pair.push_back(r->problem * suite.solvers.size() + r->solver);
+      problem.push_back(r->problem);
+      const Budget& b = suite.problems[r->problem].budget;
+      double eq = b.max_evaluations > 0 ? static_cast<double>(b.max_evaluations) : 0.0;
+      if (b.max_evaluation_equivalents > 0) eq = eq > 0 ? std::min(eq, b.max_evaluation_equivalents) : b.max_evaluation_equivalents;
+      budget_eq.push_back(eq);
+    }
+    eta.emplace(std::move(pair), std::move(problem), std::move(budget_eq), workers);
+  }
+  progress.set_estimator([&] { return eta->seconds_left(); });
+  std::atomic<int> next_worker{0};
   std::atomic<std::size_t> started{0};
   // A run file that cannot be written (a full disk, a lost mount) stops the sitting: no run starts after
   // it, since none could be stored; the runs in flight finish and are stored if they can be.
@@ -384,6 +419,7 @@ int run_run(const RunArgs& args_in) {
     ~ReleaseClaim() { release_run(dir, run); }
   };
   auto worker = [&] {
+    const int w = next_worker++;
     for (std::size_t k = queue.next(pending.size()); k < pending.size(); k = queue.next(k)) {
       if (store_failed) break;
       // Run k is left for a later sitting. If it is a serialised one, the queue keeps counting it in
@@ -421,9 +457,18 @@ int run_run(const RunArgs& args_in) {
       // chain of serialised runs, each slowed that way, would become the campaign's critical path.
       const servo::LanePool::Use use(lanes && !serialised[k] ? &*lanes : nullptr);
       const SuiteProblem& problem = suite.problems[run.problem];
+      CampaignEta::Meter& meter = eta->start(w, k);
+      const servo::LanePool::CostSink cost(&meter.pool_cpu_seconds);
+      struct EndMeter {
+        CampaignEta& eta;
+        int w;
+        ~EndMeter() { eta.finish(w); }
+      } end_meter{*eta, w};
       try {
         std::unique_ptr<Solver> solver = solvers.make(suite.solvers[run.solver].spec);
-        const Result r = solve_seeded(*solver, problem.model, problem.budget, suite.seed, run.repetition);
+        const Result r =
+            solve_seeded(*solver, problem.model, problem.budget, suite.seed, run.repetition, 1, &meter.equivalents);
+        eta->finish(w);  // before the log line, whose ETA counts this run as done
         try {
           save_json(run_json(suite, run, r, in_flight), prepare_run_file(out, run).string());
         } catch (const InputError& e) {
@@ -447,15 +492,28 @@ int run_run(const RunArgs& args_in) {
           const std::lock_guard lock(errors_mutex);
           errors.push_back(what);
         }
+        eta->finish(w);
         progress_finished(progress, run, suite, nullptr, e.what());
         sitting->run_finished(false);
       }
     }
   };
   {
+    // On a terminal the bar is redrawn every second (a fresh ETA while long runs are in flight).
+    std::jthread ticker;
+    if (progress.on_terminal() && !pending.empty()) {
+      ticker = std::jthread([&progress](std::stop_token stop) {
+        std::mutex m;
+        std::condition_variable_any cv;
+        std::unique_lock lock(m);
+        while (!cv.wait_for(lock, stop, std::chrono::seconds(1), [] { return false; }) && !stop.stop_requested()) {
+          progress.tick();
+        }
+      });
+    }
     std::vector<std::jthread> pool;
-    const int n = std::min<int>(in_flight, static_cast<int>(std::max<std::size_t>(pending.size(), 1)));
-    for (int t = 0; t < n; ++t) pool.emplace_back(worker);
+    for (int t = 0; t < workers; ++t) pool.emplace_back(worker);
+    pool.clear();  // joins the workers before the ticker stops
   }
   progress.end();
   const std::size_t not_started = pending.size() - started - taken_elsewhere;

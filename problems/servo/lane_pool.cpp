@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <ctime>
 #include <cstring>
 #include <type_traits>
 #include <chrono>
@@ -18,6 +19,18 @@ namespace {
 
 constexpr int W = kPackWidth;
 thread_local LanePool* tl_current = nullptr;
+thread_local std::atomic<double>* tl_cost_sink = nullptr;
+
+// CPU time of the calling thread [s].
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void add_cost(std::atomic<double>* sink, double cpu_seconds) {
+  if (sink) sink->fetch_add(cpu_seconds, std::memory_order_relaxed);
+}
 
 }  // namespace
 
@@ -37,6 +50,7 @@ struct LanePool::Request {
   std::size_t remaining = 0;  // jobs not yet finished (the request is done at 0)
   std::exception_ptr error;
   std::condition_variable done_cv;
+  std::atomic<double>* cost = tl_cost_sink;  // CostSink of the thread that asked
 };
 
 namespace {
@@ -104,6 +118,9 @@ LanePool* LanePool::current() { return tl_current; }
 
 LanePool::Use::Use(LanePool* pool) : previous_(tl_current) { tl_current = pool; }
 LanePool::Use::~Use() { tl_current = previous_; }
+
+LanePool::CostSink::CostSink(std::atomic<double>* cpu_seconds) : previous_(tl_cost_sink) { tl_cost_sink = cpu_seconds; }
+LanePool::CostSink::~CostSink() { tl_cost_sink = previous_; }
 
 LanePool::Counts LanePool::counts() const {
   const std::lock_guard lock(mutex_);
@@ -230,6 +247,7 @@ void LanePool::work() {
     if (stop_ && queue_.empty()) return;
     const std::vector<Job> pack = next_pack();
     lock.unlock();
+    const double cpu0 = thread_cpu_seconds();
     if (pack.front().task) {
       std::exception_ptr error;
       try {
@@ -237,6 +255,7 @@ void LanePool::work() {
       } catch (...) {
         error = std::current_exception();
       }
+      add_cost(pack.front().req->cost, thread_cpu_seconds() - cpu0);
       lock.lock();
       ++counts_.tasks;
       Request& req = *pack.front().req;
@@ -244,7 +263,7 @@ void LanePool::work() {
       finish(req);
       continue;
     }
-    run_pack(pack);
+    run_pack(pack, cpu0);
     lock.lock();
   }
 }
@@ -253,7 +272,7 @@ void LanePool::finish(Request& req) {
   if (--req.remaining == 0) req.done_cv.notify_all();
 }
 
-void LanePool::run_pack(const std::vector<Job>& pack) {
+void LanePool::run_pack(const std::vector<Job>& pack, double cpu0) {
   const Request& r0 = *pack.front().req;
   const std::size_t n = pack.size();
   std::vector<Job> follow;  // the next levels to queue
@@ -319,6 +338,9 @@ void LanePool::run_pack(const std::vector<Job>& pack) {
   } catch (...) {
     error = std::current_exception();
   }
+  // Before finish(): a finished request's waiter may destroy it (and its sink may go with the run).
+  const double share = (thread_cpu_seconds() - cpu0) / static_cast<double>(n);
+  for (const Job& job : pack) add_cost(job.req->cost, share);
   const std::lock_guard lock(mutex_);
   ++counts_.packs;
   counts_.lanes_used += n;

@@ -27,7 +27,11 @@
 // - Work that does not pack (the derivative passes of the gradient solvers, runs that record their
 //   series) goes to the workers as a whole task, in the same queue, so that it also stays within the
 //   workers' cores.
+// - Cost: the CPU time a worker spends on a pack is shared evenly by its lanes' requests (lanes of one
+//   pack have the same substep count, so they cost the same); a whole task's CPU time is its request's.
+//   Each share is added to the CostSink of the thread that asked (the runner's ETA, bench/runner/run_eta.hpp).
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -85,6 +89,19 @@ class LanePool {
     LanePool* previous_;
   };
 
+  /// Adds the CPU time [s] the pool's workers spend on the calling thread's simulations and tasks to
+  /// `*cpu_seconds` for its lifetime (nullptr: to nothing).
+  class CostSink {
+   public:
+    explicit CostSink(std::atomic<double>* cpu_seconds);
+    ~CostSink();
+    CostSink(const CostSink&) = delete;
+    CostSink& operator=(const CostSink&) = delete;
+
+   private:
+    std::atomic<double>* previous_;
+  };
+
   /// A job may be passed over for fuller packs this many times in a row.
   static constexpr int kMaxPassOver = 64;
 
@@ -113,7 +130,7 @@ class LanePool {
 
   void work();
   std::vector<Job> next_pack();  // under mutex_; empty only when stopping
-  void run_pack(const std::vector<Job>& pack);
+  void run_pack(const std::vector<Job>& pack, double cpu0);  // cpu0: the worker's CPU time when it took the pack
   void finish(Request& req);  // under mutex_
 
   mutable std::mutex mutex_;
