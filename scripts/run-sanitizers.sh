@@ -20,7 +20,7 @@ fi
 cmake --build build-asan -j "$(nproc)"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-# Left out here, run by the README's test command only: the tests labelled "slow" (the smoke suites,
+# Left out here: the tests labelled "slow" (run by .ci/run in the Release build) and "release_only" (the smoke suites,
 # the paper reproduction, the installed package) and the heaviest numerical tests below, which spend
 # minutes under the sanitizers repeating code paths that lighter tests also take (the derivative
 # solvers on stage 2: ServoDerivatives.* and AdapterOptima.*; pagmo on stage 2: Pagmo.* on the classic
@@ -33,4 +33,4 @@ heavy+='|cli\.report_smoke|cli\.suite_paper_resolves|cli\.suite_study_resolves'
 # The lane-sharing suite (36 stage-2 runs, twice) did not finish in its 900 s under the sanitizers; the
 # lane pool itself runs here in LanePool.* and under ThreadSanitizer (scripts/run-tsan.sh).
 heavy+='|cli\.lane_sharing_same_results)$'
-ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE slow -E "$heavy"
+ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE "slow|release_only" -E "$heavy"

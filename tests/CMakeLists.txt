@@ -1,7 +1,11 @@
 # Unit tests are GoogleTest programs discovered by ctest; smoke benchmarks of the CLI are plain ctest tests.
 # Labels: every GoogleTest test is "unit" (gtest_discover_tests), every run of a program "smoke" (the end
-# of cli/CMakeLists.txt gives it to each test there without a label); a test too slow to run under the sanitizers has "slow" as well
-# (set_tests_properties(... LABELS "smoke;slow")): scripts/run-sanitizers.sh runs ctest -LE slow.
+# of cli/CMakeLists.txt gives it to each test there without a label). Two more labels:
+# - "release_only": too slow under the sanitizers (LABELS "smoke;release_only"); the README's test command
+#   runs it, scripts/run-sanitizers.sh leaves it out (ctest -LE "slow|release_only").
+# - "slow": the exhaustive campaign checks (LABELS "smoke;slow"), minutes each; the README's test command
+#   (scripts/run-tests.sh, ctest -LE slow) leaves them out so that it takes under 3 minutes on 2 cores;
+#   .ci/run runs them after it (scripts/run-slow-tests.sh, ctest -L slow).
 add_subdirectory(core)
 add_subdirectory(trajectory)
 add_subdirectory(servo)

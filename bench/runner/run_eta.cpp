@@ -116,9 +116,9 @@ double CampaignEta::seconds_left() const {
   for (const Flight& f : flights) {
     in_flight[f.run] = 1;
     const double eq = std::max(expected_eq(f.run), f.eq);
-    const double rate = eq > 0.0 && f.eq >= 0.1 * eq ? f.cpu / f.eq : rate_of(f.run);
-    // Not less than what its pair's finished runs cost on average, less what it has cost.
     const Sums& pd = pair_done_[pair_[f.run]];
+    const double rate = pd.runs > 0 ? per_eq(pd) : eq > 0.0 && f.eq >= 0.1 * eq ? f.cpu / f.eq : rate_of(f.run);
+    // Not less than what its pair's finished runs cost on average, less what it has cost.
     const double rest = std::max(std::max(0.0, eq - f.eq) * rate, pd.runs > 0 ? pd.cpu / pd.runs - f.cpu : 0.0);
     left += rest;
     longest = std::max(longest, rest);

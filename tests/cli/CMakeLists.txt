@@ -155,7 +155,7 @@ tunebench_value_test(table1_uniform table1-uniform ${values_json} table1_out)
 add_test(NAME cli.paper_reproduces_committed_results
          COMMAND bash -c "rm -rf paper_regression && '$<TARGET_FILE:tunebench>' paper --out paper_regression --no-plots > paper_regression.log 2>&1 || { cat paper_regression.log; exit 1; }; /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/compare_tables.py' paper_regression '${PROJECT_SOURCE_DIR}/results/paper' --rtol 1e-4 --readme '${PROJECT_SOURCE_DIR}/README.md'"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(cli.paper_reproduces_committed_results PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+set_tests_properties(cli.paper_reproduces_committed_results PROPERTIES LABELS "smoke;release_only" TIMEOUT 600)
 # Gradient solvers and adapters (issue 9): the evaluate command, the NLopt algorithm list, refusals.
 # --details: NLopt's algorithms are NLopt 2.7.1's enum (nlopt.h) without LD_LBFGS_NOCEDAL (43), pagmo's the
 # docs' 16; every one of them runs on sphere within a budget of 40, f = sum x^2 at its answer.
@@ -332,9 +332,9 @@ endif()
 add_test(NAME cli.run_smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_store.py $<TARGET_FILE:tunebench>
                  ${PROJECT_SOURCE_DIR}/bench/suites/smoke.toml ${CMAKE_CURRENT_BINARY_DIR}/run_smoke ${run_smoke_mpi})
-# Labelled slow as well: under ASan (scripts/run-sanitizers.sh, ctest -LE slow) its seven campaigns, each with
+# Labelled release_only: under ASan (scripts/run-sanitizers.sh, ctest -LE "slow|release_only") its seven campaigns, each with
 # an on-the-fly stage 1, exceeded the 900 s timeout on this 2-core machine; the README's test command runs it.
-set_tests_properties(cli.run_smoke PROPERTIES LABELS "smoke;slow" TIMEOUT 900)
+set_tests_properties(cli.run_smoke PROPERTIES LABELS "smoke;release_only" TIMEOUT 900)
 # Statistics, not single runs: success rates over 20 repetitions against stated intervals.
 add_test(NAME cli.run_smoke_statistics
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_run_statistics.py $<TARGET_FILE:tunebench>
@@ -350,28 +350,36 @@ tunebench_cli_test(run_bad_threads 2 "--threads = '0' is out of range; allowed: 
 tunebench_cli_test(run_bad_shard 2 "--shard = '2/2' must be I/N with 0 <= I < N"
                    run ${PROJECT_SOURCE_DIR}/bench/suites/smoke.toml --shard 2/2)
 
-# The headline study's smoke variant (bench/suites/study.toml with one repetition and a tiny budget):
-# every pair runs, held-out scores are present, wide-box answers re-simulate with RK4 at 1e-5 s.
+# The headline study's smoke variant (bench/suites/study.toml with one repetition, a tiny budget and six
+# of its solvers): every pair runs, held-out scores are present, wide-box answers re-simulate with RK4 at
+# 1e-5 s, the findings and the headline table's held-out column are recomputed. About 70 s in a Release
+# build (2 cores, 2026-12-25), so the sanitizer pass leaves it out.
 add_test(NAME cli.study_smoke
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study_smoke.py $<TARGET_FILE:tunebench>
                  ${PROJECT_SOURCE_DIR}/bench/suites/study.toml ${CMAKE_CURRENT_BINARY_DIR}/study_smoke)
-# Labelled slow as well: 7 minutes in a Release build, so the sanitizer pass (ctest -LE slow) leaves it out.
-set_tests_properties(cli.study_smoke PROPERTIES LABELS "smoke;slow" TIMEOUT 1800)
+set_tests_properties(cli.study_smoke PROPERTIES LABELS "smoke;release_only" TIMEOUT 1200)
+# The same checks with all 14 of the study's solvers (83 runs, about 4 minutes alone, 7 among other tests):
+# labelled slow, so the README's test command leaves it to .ci/run (scripts/run-slow-tests.sh).
+add_test(NAME cli.study_smoke_all_solvers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study_smoke.py $<TARGET_FILE:tunebench>
+                 ${PROJECT_SOURCE_DIR}/bench/suites/study.toml ${CMAKE_CURRENT_BINARY_DIR}/study_smoke_all_solvers
+                 --all-solvers)
+set_tests_properties(cli.study_smoke_all_solvers PROPERTIES LABELS "smoke;slow" TIMEOUT 1800)
 
 # The committed headline study exploits no integration error: each solver's best wide-box answer in
 # results/study/runs re-simulates with RK4 at a fixed 1e-5 s step to within 1e-3 (42 simulations, ~15 s;
-# labelled slow so that the sanitizer pass leaves it out).
+# labelled release_only so that the sanitizer pass leaves it out).
 add_test(NAME cli.study_answers_resimulate
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study_answers.py $<TARGET_FILE:tunebench>
                  ${PROJECT_SOURCE_DIR}/results/study/runs ${CMAKE_CURRENT_BINARY_DIR}/study_answers)
-set_tests_properties(cli.study_answers_resimulate PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+set_tests_properties(cli.study_answers_resimulate PROPERTIES LABELS "smoke;release_only" TIMEOUT 600)
 
 # The committed study's report CSVs equal a fresh `tunebench report` of its store, and the README holds the
 # headline table and findings that scripts/headline_table.py makes from it.
 add_test(NAME cli.study_report_current
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_study_current.py $<TARGET_FILE:tunebench>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/study_current)
-set_tests_properties(cli.study_report_current PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+set_tests_properties(cli.study_report_current PROPERTIES LABELS "smoke;release_only" TIMEOUT 600)
 
 # The shipped suites resolve (every problem builds, every solver fits, pagmo included): --dry-run lists
 # their runs without running them; the counts, and the runs listed in order, against the problems x
@@ -398,25 +406,27 @@ foreach(t IN LISTS cli_tests)
   endif()
 endforeach()
 # Lane sharing (bench/runner/run_command.cpp, servo::LanePool): a suite of every stage-2 instance kind and solver path
-# gives the same run files with lanes shared among 8 runs in flight as with one run per thread.
+# gives the same run files with lanes shared among 8 runs in flight as with one run per thread. 72 runs, 30 s
+# alone and 80 s among other tests: labelled slow (.ci/run runs it; LanePool.* check the pool's results bit for
+# bit in the README's test command).
 add_test(NAME cli.lane_sharing_same_results
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_lane_sharing.py $<TARGET_FILE:tunebench>
                  ${CMAKE_CURRENT_SOURCE_DIR}/data/lane_sharing.toml ${CMAKE_CURRENT_BINARY_DIR}/lane_sharing
                  ${PROJECT_SOURCE_DIR}/bench/suites/smoke.toml)
-set_tests_properties(cli.lane_sharing_same_results PROPERTIES LABELS smoke TIMEOUT 900)
+set_tests_properties(cli.lane_sharing_same_results PROPERTIES LABELS "smoke;slow" TIMEOUT 900)
 
 # The error control at the stability edge: verdicts, failure times within 1 ms and metrics within 1e-3
 # against RK4 at 1e-6 s on the cases where earlier error controls were wrong, or an honest `unresolved`
 # that the stage-2 evaluation never counts feasible (docs/servo-model.md, section 4; about 10 s).
 add_test(NAME cli.error_control_reproducers
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_error_control.py $<TARGET_FILE:tunebench>)
-set_tests_properties(cli.error_control_reproducers PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+set_tests_properties(cli.error_control_reproducers PROPERTIES LABELS "smoke;release_only" TIMEOUT 600)
 # `tunebench verify` on a small store: the references cross-checked through `tunebench evaluate`, the
 # same result on 1 and 2 threads, tampered runs named, bad input refused (about 15 s).
 add_test(NAME cli.verify_store
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_verify.py $<TARGET_FILE:tunebench>
                  ${CMAKE_CURRENT_BINARY_DIR}/verify_store)
-set_tests_properties(cli.verify_store PROPERTIES LABELS "smoke;slow" TIMEOUT 600)
+set_tests_properties(cli.verify_store PROPERTIES LABELS "smoke;release_only" TIMEOUT 600)
 # Run-store integrity: shards started together, file names and run ids checked by report, symbolic links
 # in runs/ never followed (docs/robustness.md, "Run stores"; a few seconds).
 add_test(NAME cli.store_integrity

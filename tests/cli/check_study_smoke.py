@@ -3,10 +3,13 @@
 one repetition, a tiny budget. Checks, against the suite file (read here with tomllib) and against
 independent simulations, never against numbers the runner printed:
 
-    check_study_smoke.py TUNEBENCH STUDY_TOML WORKDIR
+    check_study_smoke.py TUNEBENCH STUDY_TOML WORKDIR [--all-solvers]
 
-- the variant is study.toml with repetitions = 1 and every evaluation-equivalent budget divided by 25
-  (at least 20); runs.csv has one row per problem x solver pair the file lists;
+- the variant is study.toml with repetitions = 1, every evaluation-equivalent budget divided by 25
+  (at least 20) and, unless --all-solvers is given, only the study's solvers in SMOKE_SOLVERS (one or
+  two of each family: what the checks below need, a population and a gradient solver on every problem;
+  ctest's cli.study_smoke; the variant with all 14 is cli.study_smoke_all_solvers, labelled slow);
+  runs.csv has one row per problem x solver pair the variant lists;
 - every run with a best point carries the held-out score (heldout_* metrics, finite, nominal <= worst,
   mean <= worst);
 - every feasible wide-box answer with f < 1 mm (poly7, TCH and the noisy instance) re-simulated with RK4
@@ -37,6 +40,11 @@ import tomllib
 
 problems = []
 
+# The study's solvers kept by the smoke variant: Firefly's defaults and the paper's preset, a pagmo
+# population method, a derivative-free global NLopt method, and two gradient solvers with restarts.
+SMOKE_SOLVERS = ["firefly", "firefly:preset=paper", "pagmo:algorithm=de", "nlopt:algorithm=GN_ISRES",
+                 "restarts:solver=nlopt:algorithm=LD_SLSQP;scale=box", "restarts:solver=ipopt"]
+
 
 def check(cond, what):
     if not cond:
@@ -66,10 +74,19 @@ def smoke_budget(b):
 
 def main():
     tunebench, study_path, work = sys.argv[1:4]
+    all_solvers = "--all-solvers" in sys.argv[4:]
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     with open(study_path, "rb") as f:
         study = tomllib.load(f)
+    keep = lambda solvers: solvers if all_solvers else [s for s in solvers if s in SMOKE_SOLVERS]
+    if not all_solvers:
+        missing = [s for s in SMOKE_SOLVERS if s not in study["solvers"]]
+        check(not missing, f"SMOKE_SOLVERS not in {study_path}: {missing}")
+        study["solvers"] = keep(study["solvers"])
+        for p in study["problems"]:
+            if "solvers" in p:
+                p["solvers"] = keep(p["solvers"])
     lines = [f'name = "study_smoke"', f"seed = {study['seed']}", "repetitions = 1",
              f"solvers = {toml_value(study['solvers'])}", "", "[budget]"]
     for k, v in smoke_budget(study["budget"]).items():
