@@ -28,6 +28,9 @@ the study shows": every number and every comparison word in them is computed, no
   same options without objective/tuning_*, with heldout=true), a third: for how many of the solvers that
   ran both the robust answers' median held-out mean RMS error is lower or higher than the nominal
   answers', with the range of the solvers' medians of diverged held-out plants on each.
+  Under them, the report's stopping verdict (stopping_verdict.csv: for the CV stop at 1e-2, 1e-3 and
+  1e-4, whether it saves evaluations without losing accuracy, and on which pairs it loses), with the
+  suite file's spellings.
   Families, from the solver's name (after restarts:solver=, when restarted): population methods are
   firefly, pagmo and NLopt's GN_ISRES, GN_ESCH and GN_CRS2_LM; gradient solvers are ipopt, ceres and
   NLopt's LD_ and GD_ algorithms; the others (COBYLA, DIRECT, ...) are in neither. Exits 1 when a
@@ -63,7 +66,7 @@ def main():
     for t in csv.DictReader(open(os.path.join(report, "summary_targets.csv"))):
         targets.setdefault((t["problem"], t["solver"]), []).append(t)
     if "--findings" in sys.argv:
-        text = findings(rows, targets, labels, problem_labels, ti)
+        text = findings(rows, targets, labels, problem_labels, ti, report)
         if text is None:
             sys.exit("headline_table.py --findings: nothing to compare (no problem where a population method and a "
                      "gradient solver both have a success count at this target index, or no Firefly run)")
@@ -121,7 +124,7 @@ def family(label):
     return "other"
 
 
-def findings(rows, targets, labels, problem_labels, ti):
+def findings(rows, targets, labels, problem_labels, ti, report):
     def target_row(problem, solver):
         ts = sorted(targets.get((problem, solver), []), key=lambda t: -float(t["target"]))
         return ts[ti] if len(ts) > ti else None
@@ -187,7 +190,20 @@ def findings(rows, targets, labels, problem_labels, ti):
           "; the solver" + ("s" if len(leaders) > 1 else "") + " with the highest rate, " + " and ".join(
               f"{solver_name(s)}, in {best_total[s][0]} of {best_total[s][1]}" for s in leaders) + ".")
     s3 = heldout_sentence(rows, problem_labels)
-    return s1 + " " + s2 + (" " + s3 if s3 else "")
+    return s1 + " " + s2 + (" " + s3 if s3 else "") + stopping_verdict(report, labels, problem_labels)
+
+
+def stopping_verdict(report, labels, problem_labels):
+    """The report's stopping verdict (stopping_verdict.csv: one computed sentence per threshold of the CV
+    stop), as a list under the findings, with the suite file's spellings for the canonical specs."""
+    path = os.path.join(report, "stopping_verdict.csv")
+    if not os.path.exists(path):
+        return ""
+    names = {**labels, **problem_labels}
+    out = []
+    for row in csv.DictReader(open(path)):
+        out.append(re.sub(r"`([^`]+)`", lambda m: f"`{names.get(m[1], m[1])}`", row["sentence"]))
+    return "\n\nThe stopping verdict (the report's stopping.md):\n\n" + "\n".join(f"- {s}" for s in out) if out else ""
 
 
 def heldout_sentence(rows, problem_labels):

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace tb::report {
@@ -51,6 +52,71 @@ StopSummary summarize_stops(const std::vector<StopRun>& runs, double target, dou
   s.effort_runs = effort.size();
   if (!effort.empty()) s.additional_effort_mean = mean(effort);
   return s;
+}
+
+StopVerdict pool_stops(const std::vector<PairStops>& pairs, double delta) {
+  StopVerdict v;
+  std::vector<double> saved_fired, relative;
+  double e_budget = 0.0, e_stop = 0.0;
+  for (const PairStops& p : pairs) {
+    if (p.runs.empty()) continue;
+    ++v.pairs;
+    const StopSummary s = summarize_stops(p.runs, p.target, delta);
+    v.runs += s.runs;
+    v.fired += s.fired;
+    v.premature += s.premature;
+    v.success_without += s.success_without;
+    v.success_with += s.success_with;
+    if (s.fired > 0) ++v.pairs_fired;
+    if (s.success_with < s.success_without) v.losses.push_back({p.problem, p.solver, s.success_without - s.success_with});
+    for (const StopRun& r : p.runs) {
+      e_budget += r.end_evaluations;
+      e_stop += r.stop ? r.stop->evaluations : r.end_evaluations;
+      if (!r.stop) continue;
+      saved_fired.push_back(r.end_evaluations > 0 ? 1.0 - r.stop->evaluations / r.end_evaluations : 0.0);
+      const bool end_ok = r.end_feasible && r.end_f.has_value();
+      if (end_ok && stop_point_feasible(r) && *r.end_f != 0.0) {
+        relative.push_back((r.stop->f - *r.end_f) / std::fabs(*r.end_f));
+      }
+    }
+  }
+  if (v.pairs == 0) throw std::invalid_argument("pool_stops: no runs");
+  const double nan = std::nan("");
+  v.saved_mean_fired = saved_fired.empty() ? nan : mean(saved_fired);
+  v.saved_share = e_budget > 0 ? 1.0 - e_stop / e_budget : 0.0;
+  v.penalty_relative_median = relative.empty() ? nan : median(relative);
+  v.penalty_relative_max = relative.empty() ? nan : *std::max_element(relative.begin(), relative.end());
+  return v;
+}
+
+std::string verdict_sentence(const std::string& criterion, double threshold, const StopVerdict& v) {
+  char head[512];
+  std::snprintf(head, sizeof head, "The %s stop at %g ", criterion.c_str(), threshold);
+  std::string s = head;
+  if (v.fired == 0) {
+    return s + "never fires in the " + std::to_string(v.runs) + " runs of " + std::to_string(v.pairs) +
+           " solver x problem pairs that log generations: it saves nothing and costs nothing.";
+  }
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "fires in %zu of %zu runs (%zu of %zu solver x problem pairs), saving %.0f %% of their evaluations "
+                "on average (%.0f %% of all %zu runs' evaluations), with %zu premature stop%s; success at the "
+                "problems' hardest targets: %zu of %zu runs without the stop, %zu with it",
+                v.fired, v.runs, v.pairs_fired, v.pairs, 100.0 * v.saved_mean_fired, 100.0 * v.saved_share, v.runs,
+                v.premature, v.premature == 1 ? "" : "s", v.success_without, v.runs, v.success_with);
+  s += buf;
+  if (v.losses.empty()) {
+    return s + ". It saves evaluations without losing accuracy.";
+  }
+  std::size_t lost = 0;
+  for (const auto& l : v.losses) lost += l.lost;
+  s += ". It loses " + std::to_string(lost) + " success" + (lost == 1 ? "" : "es") + " on " +
+       std::to_string(v.losses.size()) + " pair" + (v.losses.size() == 1 ? "" : "s") + ": ";
+  for (std::size_t i = 0; i < v.losses.size(); ++i) {
+    if (i > 0) s += "; ";
+    s += "`" + v.losses[i].solver + "` on `" + v.losses[i].problem + "` (" + std::to_string(v.losses[i].lost) + ")";
+  }
+  return s + ".";
 }
 
 }  // namespace tb::report

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "bench/report/report_stats.hpp"
@@ -66,5 +67,43 @@ bool stop_point_feasible(const StopRun& r);
 /// Needs at least one run. `target`: success threshold on f; `delta`: relative improvement after the
 /// stop that makes it premature (>= 0).
 StopSummary summarize_stops(const std::vector<StopRun>& runs, double target, double delta);
+
+/// The runs of one problem x solver pair seen from one criterion at one threshold, with the success
+/// target of its problem.
+struct PairStops {
+  std::string problem, solver;
+  std::vector<StopRun> runs;
+  double target = 0.0;
+};
+
+/// The stopping verdict of one criterion at one threshold, pooled over pairs (docs/report.md,
+/// "Stopping verdict"). A pair *fires* when the criterion fired in at least one of its runs; it
+/// *loses accuracy* when fewer of its runs succeed with the stop than without it.
+struct StopVerdict {
+  std::size_t pairs = 0, pairs_fired = 0;
+  std::size_t runs = 0, fired = 0;
+  /// 1 - E_stop/E_budget, mean over the runs in which the criterion fired (NaN when none did).
+  double saved_mean_fired = 0.0;
+  /// The evaluations of all runs that stopping would have saved: 1 - sum E_stop / sum E_budget.
+  double saved_share = 0.0;
+  std::size_t premature = 0;  ///< of the fired runs (StopSummary::premature)
+  std::size_t success_without = 0, success_with = 0;
+  /// (f(stop) - f(budget)) / |f(budget)| over the fired runs whose stop point and end are feasible and
+  /// f(budget) != 0: median and max (NaN when none).
+  double penalty_relative_median = 0.0, penalty_relative_max = 0.0;
+  /// The pairs that lose accuracy, with the successes they lose; in the given order.
+  struct Loss {
+    std::string problem, solver;
+    std::size_t lost = 0;
+  };
+  std::vector<Loss> losses;
+};
+
+/// Needs at least one pair with a run.
+StopVerdict pool_stops(const std::vector<PairStops>& pairs, double delta);
+
+/// One computed sentence: whether stopping by `criterion` at `threshold` saves evaluations without
+/// losing accuracy at the success targets, and where it does not (problem and solver names as given).
+std::string verdict_sentence(const std::string& criterion, double threshold, const StopVerdict& v);
 
 }  // namespace tb::report

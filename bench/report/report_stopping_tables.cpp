@@ -48,6 +48,9 @@ std::vector<StopRun> stop_runs(const std::vector<const RunRow*>& runs, const Cri
   return out;
 }
 
+/// The thresholds of the stopping verdict's CV criterion.
+constexpr double kVerdictThresholds[] = {1e-2, 1e-3, 1e-4};
+
 }  // namespace
 
 std::vector<const RunRow*> runs_of(const Store& store, const std::string& problem, const std::string& solver) {
@@ -105,6 +108,44 @@ std::string write_stopping_study(const Store& store, const PairOrder& pairs,
                 "effort_runs",
                 "additional_effort_mean",
                 "e_stop_median"};
+  // The verdict (docs/report.md, "Stopping verdict"): the CV criterion at 1e-2, 1e-3 and 1e-4, pooled
+  // over every pair that logged it, success at each problem's hardest target.
+  std::string verdict_md;
+  Table verdict_csv;
+  verdict_csv.header = {"criterion",       "threshold",          "pairs",          "pairs_fired",
+                        "runs",            "fired",              "saved_mean_fired", "saved_share",
+                        "premature",       "success_without",    "success_with",   "penalty_relative_median",
+                        "penalty_relative_max", "pairs_losing",  "successes_lost", "sentence"};
+  for (const double threshold : kVerdictThresholds) {
+    std::vector<PairStops> pooled;
+    for (const auto& [problem, solvers] : pairs) {
+      const auto tit = targets.find(problem);
+      if (tit == targets.end() || tit->second.empty()) continue;
+      for (const auto& solver : solvers) {
+        auto sr = stop_runs(runs_of(store, problem, solver), CriterionKey{"cv", threshold, 1}, tit->second.back());
+        if (!sr.empty()) pooled.push_back({problem, solver, std::move(sr), tit->second.back()});
+      }
+    }
+    if (pooled.empty()) continue;
+    const StopVerdict v = pool_stops(pooled, delta);
+    const std::string sentence = verdict_sentence("CV", threshold, v);
+    std::size_t lost = 0;
+    for (const auto& l : v.losses) lost += l.lost;
+    verdict_csv.rows.push_back({"cv", full(threshold), std::to_string(v.pairs), std::to_string(v.pairs_fired),
+                                std::to_string(v.runs), std::to_string(v.fired), full(v.saved_mean_fired),
+                                full(v.saved_share), std::to_string(v.premature), std::to_string(v.success_without),
+                                std::to_string(v.success_with), full(v.penalty_relative_median),
+                                full(v.penalty_relative_max), std::to_string(v.losses.size()), std::to_string(lost),
+                                sentence});
+    verdict_md += "- " + sentence + "\n";
+  }
+  if (!verdict_md.empty()) {
+    md += "## Verdict\n\nThe coefficient-of-variation stop (the paper's criterion) at three thresholds, pooled over every "
+          "solver x problem pair whose runs logged it; success at each problem's hardest target; a pair loses "
+          "accuracy when fewer of its runs succeed with the stop than without it (stopping_verdict.csv).\n\n" +
+          verdict_md + "\n";
+    write_text_file(fs::path(out_dir) / "stopping_verdict.csv", verdict_csv.csv());
+  }
   std::size_t n_tables = 0, problem_index = 0;
   for (const auto& [problem, solvers] : pairs) {
     ++problem_index;
@@ -184,9 +225,10 @@ std::string write_stopping_study(const Store& store, const PairOrder& pairs,
   write_text_file(fs::path(out_dir) / "stopping.md", md);
   write_text_file(fs::path(out_dir) / "stopping.csv", csv.csv());
   write_text_file(fs::path(out_dir) / "stopping.tex", tex);
-  return n_tables == 0 ? "Stopping study: no run logged generations (stopping.md says so).\n\n"
-                       : "Stopping study (shadow criteria, " + std::to_string(csv.rows.size()) +
-                             " rows): stopping.md, stopping.csv, stopping.tex.\n\n";
+  if (n_tables == 0) return "Stopping study: no run logged generations (stopping.md says so).\n\n";
+  return "Stopping study (shadow criteria, " + std::to_string(csv.rows.size()) +
+         " rows): stopping.md, stopping.csv, stopping.tex" +
+         (verdict_md.empty() ? std::string(".\n\n") : ", stopping_verdict.csv. Verdict:\n\n" + verdict_md + "\n");
 }
 
 }  // namespace tb::report
