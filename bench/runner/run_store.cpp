@@ -73,6 +73,29 @@ std::vector<std::string> metric_names(const Suite& suite) {
   return names;
 }
 
+/// A problem's variable names (ProblemInfo::variable_names, else x0, x1, ...).
+std::vector<std::string> variables_of(const ProblemInfo& info) {
+  if (info.variable_names.size() == info.dim()) return info.variable_names;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < info.dim(); ++i) {
+    std::string name = "x";  // appended: "x" + std::string trips GCC 12's -Wrestrict false positive
+    names.push_back(name.append(std::to_string(i)));
+  }
+  return names;
+}
+
+/// The variable names of every problem of the suite, each once, in order of first appearance.
+std::vector<std::string> variable_names(const Suite& suite) {
+  std::vector<std::string> names;
+  std::set<std::string> seen;
+  for (const auto& p : suite.problems) {
+    for (const auto& v : variables_of(p.model.info())) {
+      if (seen.insert(v).second) names.push_back(v);
+    }
+  }
+  return names;
+}
+
 void write_manifest_to(const fs::path& path, const nlohmann::json& manifest) {
   write_text_file(path, manifest.dump(2) + "\n");
 }
@@ -330,12 +353,14 @@ void open_store(const fs::path& dir, const Suite& suite, const nlohmann::json& m
 std::vector<std::string> runs_csv_columns(const Suite& suite) {
   std::vector<std::string> cols;
   for (const auto& [name, key] : scalar_columns()) cols.push_back(name);
+  for (const auto& v : variable_names(suite)) cols.push_back("x." + v);
   for (const auto& m : metric_names(suite)) cols.push_back("metric." + m);
   return cols;
 }
 
 void assemble_tables(const fs::path& dir, const Suite& suite) {
   const std::vector<std::string> metrics = metric_names(suite);
+  const std::vector<std::string> variables = variable_names(suite);
   std::string csv, jsonl;
   const auto columns = runs_csv_columns(suite);
   for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -352,6 +377,16 @@ void assemble_tables(const fs::path& dir, const Suite& suite) {
       row[name] = v;
       if (!line.empty()) line += ',';
       line += csv_value(v);
+    }
+    // The answer by variable name: its problem's names; the other problems' columns stay empty.
+    const std::vector<std::string> own = variables_of(suite.problems[run.problem].model.info());
+    const nlohmann::json x = j.value("x", nlohmann::json::array());
+    nlohmann::json named = nlohmann::json::object();
+    for (std::size_t i = 0; i < own.size() && i < x.size(); ++i) named[own[i]] = x[i];
+    row["x"] = named;
+    for (const auto& v : variables) {
+      line += ',';
+      line += csv_value(named.value(v, nlohmann::json()));
     }
     const nlohmann::json m = j.value("metrics", nlohmann::json::object());
     row["metrics"] = m;

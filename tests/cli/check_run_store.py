@@ -35,6 +35,11 @@ problems = []
 TIMING = {"wall_seconds"}
 
 
+
+# Variable names of the smoke suite's problems, from their documentation.
+VARIABLES = {"sphere:dim=3": ["x0", "x1", "x2"], "rosenbrock:dim=2": ["x0", "x1"],
+             "servo.stage2": ["Kp_1s", "Kd_Nsm", "lambda_1s"]}
+
 def check(cond, what):
     if not cond:
         problems.append(what)
@@ -132,6 +137,19 @@ def check_store(store, suite):
             trace = r["trace"]
             check(len(trace) > 0 and trace[-1][1] == r["f"], f"{where}: f is not the trace's last best_f")
             check(all(a[0] < b[0] and b[1] <= a[1] for a, b in zip(trace, trace[1:])), f"{where}: trace not monotone")
+        # The answer by variable name (the names of docs/stage2.md and docs/problems.md; x0, x1, ... where a
+        # problem names none): the run file's x, in both tables; other problems' columns empty.
+        names = next((v for k, v in VARIABLES.items() if r["problem"].startswith(k)), None)
+        if names is not None:
+            named = {f"x.{n}" for n in names}
+            for k, n in enumerate(names):
+                want = r["x"][k] if k < len(r["x"]) else None
+                got = row.get(f"x.{n}", "<no column>")
+                check((got == "" and want is None) or (want is not None and got != "" and float(got) == want),
+                      f"{where}: runs.csv x.{n} = {got!r}, the run file's x[{k}] = {want!r}")
+                check(jsonl[i]["x"].get(n) == want, f"{where}: runs.jsonl x.{n} = {jsonl[i]['x'].get(n)!r}, want {want!r}")
+            others = [c for c in row if c.startswith("x.") and c not in named and row[c] != ""]
+            check(not others, f"{where}: columns of other problems' variables are filled: {others}")
         if r["problem"].startswith("sphere"):
             fx = sum(v * v for v in r["x"])
             check(abs(fx - r["f"]) <= 1e-12 * max(fx, 1e-300), f"{where}: f {r['f']} vs sum(x^2) {fx}")
