@@ -372,6 +372,12 @@ void held_file_created(const fs::path& path) {
   pending().files.push_back(path);
 }
 
+void create_held_file(const std::function<fs::path()>& create) {
+  std::lock_guard<std::mutex> lock(pending().mutex);
+  fs::path held = create();
+  if (!held.empty()) pending().files.push_back(std::move(held));
+}
+
 void held_file_removed(const fs::path& path) noexcept {
   std::lock_guard<std::mutex> lock(pending().mutex);
   forget(pending().files, path);

@@ -98,6 +98,11 @@ class StagedDirectory {
 /// too (remove_pending_outputs); held_file_removed() before the process removes it.
 void held_file_created(const std::filesystem::path& path);
 void held_file_removed(const std::filesystem::path& path) noexcept;
+/// For a held file created in several steps (a claim: written under a staged name, linked to its own,
+/// the staged name removed): runs `create` with the registry locked, so that an interrupt
+/// (freeze_outputs) waits until it has returned and never finds a step half done, then holds the path
+/// it returns (none when empty). `create` must not call the other functions of this file.
+void create_held_file(const std::function<std::filesystem::path()>& create);
 
 /// For the interrupt handler, which ends the process (_exit) afterwards:
 /// freeze_outputs() blocks, for the rest of the process's life, every creation and commit of an output

@@ -8,7 +8,8 @@ apart and not counted).
     scripts/mutation-check.py [--build build] [--list tests/mutations/mutations.toml] [--only TEXT] [-j N]
 
 --only: only the mutations whose name contains TEXT. Needs a configured build (scripts/setup.sh). Each
-mutated file is restored byte for byte afterwards, also on Ctrl-C; a mutation whose text is not found
+mutated file is restored byte for byte afterwards, also on Ctrl-C in its terminal (SIGINT to the whole
+process group; a SIGKILL leaves the mutated file: `git diff` shows it); a mutation whose text is not found
 exactly once is reported as stale (the code moved on: update the list). Takes about 1-3 minutes per
 mutation on 2 cores (the rebuild and the tests); ctest stops at the first failing test.
 """
@@ -68,6 +69,8 @@ def main():
                 code, out = run(["ctest", "--test-dir", args.build, "-j", str(args.j), "--stop-on-failure",
                                  "--timeout", "900"] + select, 7200)
                 failed = re.findall(r"^\s*\d+ - (\S+) \(", out, re.M)
+                if code < 0:  # ctest itself was stopped by a signal (an interrupt): no verdict
+                    raise KeyboardInterrupt
                 if code != 0:
                     verdict, why = "killed", failed[0] if failed else f"ctest exit {code}"
                 else:

@@ -195,38 +195,42 @@ bool claim_run(const fs::path& dir, const SuiteRun& run) {
   // (".tmp-PID-N", removed by remove_stale_temporaries if the process dies here), then linked to the
   // claim's name, which fails when another process holds it. (Created empty and written after, a claim
   // could be read empty, taken for a dead process's, and replaced.)
+  // All of it with the output registry locked (create_held_file): an interrupt waits for the claim to be
+  // held or not taken, and the staged name to be gone, and then removes the claim with the other outputs.
   static std::atomic<unsigned> counter{0};
   const fs::path staged = path.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(++counter);
-  {
-    const int fd = ::open(staged.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd < 0) {
-      throw InputError("run: cannot create the claim " + quote_input(staged.string(), 1000) + ": " + std::strerror(errno));
-    }
-    const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-    const int write_errno = errno;
-    ::close(fd);
-    if (!written) {
-      ::unlink(staged.c_str());
-      throw InputError("run: cannot write the claim " + quote_input(staged.string(), 1000) + ": " + std::strerror(write_errno));
-    }
-  }
   bool claimed = false;
-  for (int attempt = 0; attempt < 2 && !claimed; ++attempt) {
-    if (::link(staged.c_str(), path.c_str()) == 0) {
-      claimed = true;
-      held_file_created(path);  // an interrupt removes it (core/output_file.hpp)
-    } else if (errno != EEXIST) {
-      const int link_errno = errno;
-      ::unlink(staged.c_str());
-      throw InputError("run: cannot create the claim " + quote_input(path.string(), 1000) + ": " + std::strerror(link_errno));
-    } else if (claim_is_stale(path)) {
-      std::error_code ec;
-      fs::remove(path, ec);
-    } else {
-      break;
+  create_held_file([&]() -> fs::path {
+    {
+      const int fd = ::open(staged.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+      if (fd < 0) {
+        throw InputError("run: cannot create the claim " + quote_input(staged.string(), 1000) + ": " + std::strerror(errno));
+      }
+      const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+      const int write_errno = errno;
+      ::close(fd);
+      if (!written) {
+        ::unlink(staged.c_str());
+        throw InputError("run: cannot write the claim " + quote_input(staged.string(), 1000) + ": " + std::strerror(write_errno));
+      }
     }
-  }
-  ::unlink(staged.c_str());
+    for (int attempt = 0; attempt < 2 && !claimed; ++attempt) {
+      if (::link(staged.c_str(), path.c_str()) == 0) {
+        claimed = true;  // held from here on: an interrupt removes it (core/output_file.hpp)
+      } else if (errno != EEXIST) {
+        const int link_errno = errno;
+        ::unlink(staged.c_str());
+        throw InputError("run: cannot create the claim " + quote_input(path.string(), 1000) + ": " + std::strerror(link_errno));
+      } else if (claim_is_stale(path)) {
+        std::error_code ec;
+        fs::remove(path, ec);
+      } else {
+        break;
+      }
+    }
+    ::unlink(staged.c_str());
+    return claimed ? path : fs::path();
+  });
   return claimed;
 }
 
