@@ -150,6 +150,23 @@ TEST(Controller, NonZeroErrorsGiveTheHandComputedForces) {
   EXPECT_NEAR(o.u_V, N / D, 1e-12 * std::fabs(N / D));
 }
 
+// A rod-side area half the piston's (an asymmetric cylinder, which the rig's equal default areas cannot
+// tell apart from a swapped one): the measured force and the volumes by hand,
+//   F_H = A1 p1 - A2 p2 = 4.908738521234052e-4 * 3e6 - 2.454369260617026e-4 * 2e6 = 1472.6215563702156 - 490.8738521234052
+//       = 981.7477042468104 N,  V1 = V10 + A1 y,  V2 = V20 + A2 (L - y).
+TEST(Controller, UnequalAreasGiveTheHandComputedForce) {
+  ControllerParams c;
+  c.A2 = 0.5 * c.A1;
+  const Gains g{100.0, 2000.0, 50.0};
+  const ControlInput in{0.1004, 0.013, 3.0e6, 2.0e6, 0.5, {0.1, 0.01, 0.2, -3.0}};
+  const auto o = tb::servo::control_law(c, g, in);
+  EXPECT_NEAR(o.F_H_N, 981.7477042468104, 1e-9);
+  const double A1 = 4.908738521234052e-4, A2 = 2.454369260617026e-4;
+  const double f1 = 1e9 / (3e-5 + A1 * 0.1004), f2 = 1e9 / (3e-5 + A2 * (0.2 - 0.1004));
+  const double N = -1055.0 - 100.0 * (981.7477042468104 + 50.5) + (A1 * A1 * f1 + A2 * A2 * f2) * 0.013;
+  EXPECT_NEAR(o.N, N, 1e-9 * std::fabs(N));
+}
+
 // The sampled controller feeds the backward difference of the measured velocity into the law: the
 // same numbers as above, reached through two samples 1 ms apart (0.0125 m/s -> 0.013 m/s: a_hat = 0.5).
 TEST(Controller, CascadeControllerUsesTheBackwardDifferenceOfTheSampledVelocity) {
