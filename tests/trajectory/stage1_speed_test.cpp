@@ -106,5 +106,30 @@ TEST(Stage1Speed, FastRetractionTchConstraintAndMetricSeeTheMagnitudeOfV) {
   EXPECT_GT(stage1_inequalities(m, s)[1], 0.0);
 }
 
+// The same fast-retraction timing on a 50 ms grid: a 0.25 s retraction interval then holds 5 grid points,
+// fewer than the scan's blocks of 8, so its scalar branch finds the most negative velocity. Expectation:
+// direct sampling of the spline's at() on t_k = k * 50 ms (and T).
+TEST(Stage1Speed, CoarseGridScalarBranchSeesTheMagnitudeOfV) {
+  std::vector<double> h(17);
+  for (int k = 0; k < 8; ++k) h[k] = 0.45;
+  h[8] = 0.4;
+  for (int k = 9; k < 17; ++k) h[k] = 0.25;
+  const BSplineTrajectory tr = make_tch(h);
+  const double T = tr.duration_s(), step = 0.05;
+  double max_abs_v = 0.0, max_v = -1e300;
+  for (int k = 0;; ++k) {
+    const double t = k * step;
+    if (t > T) break;
+    max_abs_v = std::max(max_abs_v, std::abs(tr.at(t).v_ms));
+    max_v = std::max(max_v, tr.at(t).v_ms);
+  }
+  max_abs_v = std::max(max_abs_v, std::abs(tr.at(T).v_ms));
+  ASSERT_GT(max_abs_v, 1.2 * max_v) << "on this grid too the retraction must be the faster side";
+  Stage1Settings s;
+  s.grid_step_s = step;
+  const TrajectoryMetrics m = tch_metrics(h, s);
+  EXPECT_NEAR(m.max_abs_v_ms, max_abs_v, 1e-15);
+}
+
 }  // namespace
 }  // namespace tb::traj
