@@ -123,6 +123,19 @@ EvaluationCost measure_evaluation_cost(const AnyModel& model) {
   return cost;
 }
 
+/// A budget's limit in evaluation equivalents: the smaller of its evaluation and evaluation-equivalent
+/// limits, 0 when it has neither.
+double budget_equivalents(const Budget& b) {
+  double evals = b.max_evaluations > 0 ? static_cast<double>(b.max_evaluations) : 0.0;
+  if (b.max_evaluation_equivalents > 0) {
+    evals = evals > 0 ? std::min(evals, b.max_evaluation_equivalents) : b.max_evaluation_equivalents;
+  }
+  return evals;
+}
+
+/// The index of a run's problem x solver pair (0 .. problems x solvers - 1).
+std::size_t pair_index(const Suite& suite, const SuiteRun& r) { return r.problem * suite.solvers.size() + r.solver; }
+
 /// The runs of this invocation's shard, in run order.
 std::vector<const SuiteRun*> shard_runs(const Suite& suite, const RunArgs& args) {
   std::vector<const SuiteRun*> runs;
@@ -155,11 +168,7 @@ int dry_run(const Suite& suite, const RunArgs& args, const std::string& out) {
     // Estimated cost: the evaluation limit (or the evaluation-equivalent limit) x the measured time of
     // one evaluation, plus the final scoring; a time limit bounds it too. Without any limit the
     // solver's own stopping rule decides, and no estimate is given.
-    double evals = 0.0;
-    if (b.max_evaluations > 0) evals = static_cast<double>(b.max_evaluations);
-    if (b.max_evaluation_equivalents > 0) {
-      evals = evals > 0 ? std::min(evals, b.max_evaluation_equivalents) : b.max_evaluation_equivalents;
-    }
+    const double evals = budget_equivalents(b);
     const EvaluationCost& c = costs[r->problem];
     double lo = evals > 0 ? evals * c.low_seconds + c.final_seconds : -1.0;
     double hi = evals > 0 ? evals * c.high_seconds + c.final_seconds : -1.0;
@@ -321,7 +330,7 @@ int run_run(const RunArgs& args_in) {
     std::vector<char> seen(suite.problems.size() * suite.solvers.size(), 0);
     std::vector<const SuiteRun*> first, rest;
     for (const SuiteRun* r : pending) {
-      char& s = seen[r->problem * suite.solvers.size() + r->solver];
+      char& s = seen[pair_index(suite, *r)];
       (s ? rest : first).push_back(r);
       s = 1;
     }
@@ -394,12 +403,9 @@ int run_run(const RunArgs& args_in) {
     std::vector<std::size_t> pair, problem;
     std::vector<double> budget_eq;
     for (const SuiteRun* r : pending) {
-      pair.push_back(r->problem * suite.solvers.size() + r->solver);
+      pair.push_back(pair_index(suite, *r));
       problem.push_back(r->problem);
-      const Budget& b = suite.problems[r->problem].budget;
-      double eq = b.max_evaluations > 0 ? static_cast<double>(b.max_evaluations) : 0.0;
-      if (b.max_evaluation_equivalents > 0) eq = eq > 0 ? std::min(eq, b.max_evaluation_equivalents) : b.max_evaluation_equivalents;
-      budget_eq.push_back(eq);
+      budget_eq.push_back(budget_equivalents(suite.problems[r->problem].budget));
     }
     eta.emplace(std::move(pair), std::move(problem), std::move(budget_eq), workers);
   }

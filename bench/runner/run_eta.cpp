@@ -107,9 +107,9 @@ double CampaignEta::seconds_left() const {
     if (c < 0) c = per_eq(problem_seen[problem_[k]]);
     return c < 0 ? per_eq(all_seen) : c;
   };
-  // A run in flight costs its own CPU time per equivalent for the equivalents it has left (the cost of
-  // an evaluation changes little within a run once it has found its region: a converging solver's
-  // points simulate to the end), its pair's rate while it has done less than a tenth of them.
+  // A run in flight costs, for the equivalents it has left, the CPU time per equivalent of its pair's
+  // finished runs; before any has finished, its own (once it has done a tenth of them: a converging
+  // solver's points simulate to the end and cost more than its first ones), else the rate seen so far.
   double left = 0.0, longest = 0.0;
   std::vector<char> in_flight(pair_.size(), 0);
   std::vector<Sums> pair_projected = pair_done_;  // finished runs, and those in flight at their projected totals
