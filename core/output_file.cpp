@@ -367,11 +367,6 @@ void StagedDirectory::commit() {
   }
 }
 
-void held_file_created(const fs::path& path) {
-  std::lock_guard<std::mutex> lock(pending().mutex);
-  pending().files.push_back(path);
-}
-
 void create_held_file(const std::function<fs::path()>& create) {
   std::lock_guard<std::mutex> lock(pending().mutex);
   fs::path held = create();

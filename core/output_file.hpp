@@ -94,15 +94,14 @@ class StagedDirectory {
 };
 
 /// A file this process creates, holds for a while and removes itself (a run's claim in a run store,
-/// bench/runner/run_store.hpp): held_file_created() after creating it, so that an interrupt removes it
-/// too (remove_pending_outputs); held_file_removed() before the process removes it.
-void held_file_created(const std::filesystem::path& path);
-void held_file_removed(const std::filesystem::path& path) noexcept;
-/// For a held file created in several steps (a claim: written under a staged name, linked to its own,
-/// the staged name removed): runs `create` with the registry locked, so that an interrupt
-/// (freeze_outputs) waits until it has returned and never finds a step half done, then holds the path
-/// it returns (none when empty). `create` must not call the other functions of this file.
+/// bench/runner/run_store.hpp). create_held_file() runs `create` (which makes the file, possibly in
+/// several steps: a claim is written under a staged name, linked to its own, the staged name removed)
+/// with the registry locked, so that an interrupt (freeze_outputs) waits until it has returned and never
+/// finds a step half done, then holds the path it returns (none when empty), so that an interrupt
+/// removes it too (remove_pending_outputs); `create` must not call the other functions of this file.
+/// held_file_removed() before the process removes the file.
 void create_held_file(const std::function<std::filesystem::path()>& create);
+void held_file_removed(const std::filesystem::path& path) noexcept;
 
 /// For the interrupt handler, which ends the process (_exit) afterwards:
 /// freeze_outputs() blocks, for the rest of the process's life, every creation and commit of an output

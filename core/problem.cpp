@@ -1,4 +1,5 @@
 #include "core/problem.hpp"
+#include "core/variable_names.hpp"
 
 #include <tbb/parallel_for.h>
 #include <tbb/info.h>
@@ -557,6 +558,11 @@ void Problem::record_generation(double cv, double best_move) {
   g.best_f = has_best_ ? best_.eval.f : std::numeric_limits<double>::quiet_NaN();
   g.best_violation = has_best_ ? best_.violation : std::numeric_limits<double>::infinity();
   generations_.push_back(g);
+}
+
+std::string variable_name(const ProblemInfo& info, std::size_t i) {
+  // append, not "x" + to_string: GCC 12 -O3 warns falsely (-Wrestrict) about the latter (GCC bug 105651)
+  return info.variable_names.empty() ? std::string("x").append(std::to_string(i)) : info.variable_names[i];
 }
 
 }  // namespace tb

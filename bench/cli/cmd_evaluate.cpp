@@ -12,6 +12,7 @@
 #include "bench/common/registration.hpp"
 #include "core/options.hpp"
 #include "core/problem.hpp"
+#include "core/variable_names.hpp"
 
 namespace tb::cli {
 namespace {
@@ -22,11 +23,6 @@ std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-std::string variable_name(const ProblemInfo& info, std::size_t i) {
-  // append, not "x" + to_string: GCC 12 -O3 warns falsely (-Wrestrict) about the latter (GCC bug 105651)
-  return info.variable_names.empty() ? std::string("x").append(std::to_string(i)) : info.variable_names[i];
 }
 
 /// The point from --x, checked against the problem (count, finiteness, bounds) with messages naming

@@ -18,6 +18,7 @@
 #include "core/input_text.hpp"
 #include "core/options.hpp"
 #include "core/output_file.hpp"
+#include "core/variable_names.hpp"
 #include "core/seeding.hpp"
 
 namespace tb {
@@ -73,14 +74,10 @@ std::vector<std::string> metric_names(const Suite& suite) {
   return names;
 }
 
-/// A problem's variable names (ProblemInfo::variable_names, else x0, x1, ...).
+/// A problem's variable names (core/variable_names.hpp: its own, else x0, x1, ...).
 std::vector<std::string> variables_of(const ProblemInfo& info) {
-  if (info.variable_names.size() == info.dim()) return info.variable_names;
   std::vector<std::string> names;
-  for (std::size_t i = 0; i < info.dim(); ++i) {
-    std::string name = "x";  // appended: "x" + std::string trips GCC 12's -Wrestrict false positive
-    names.push_back(name.append(std::to_string(i)));
-  }
+  for (std::size_t i = 0; i < info.dim(); ++i) names.push_back(variable_name(info, i));
   return names;
 }
 
