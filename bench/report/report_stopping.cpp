@@ -68,7 +68,10 @@ StopVerdict pool_stops(const std::vector<PairStops>& pairs, double delta) {
     v.success_without += s.success_without;
     v.success_with += s.success_with;
     if (s.fired > 0) ++v.pairs_fired;
-    if (s.success_with < s.success_without) v.losses.push_back({p.problem, p.solver, s.success_without - s.success_with});
+    if (s.success_with < s.success_without) {
+      v.losses.push_back({p.problem, p.solver, s.success_without - s.success_with});
+      v.successes_lost += v.losses.back().lost;
+    }
     for (const StopRun& r : p.runs) {
       e_budget += r.end_evaluations;
       e_stop += r.stop ? r.stop->evaluations : r.end_evaluations;
@@ -108,8 +111,7 @@ std::string verdict_sentence(const std::string& criterion, double threshold, con
   if (v.losses.empty()) {
     return s + ". It saves evaluations without losing accuracy.";
   }
-  std::size_t lost = 0;
-  for (const auto& l : v.losses) lost += l.lost;
+  const std::size_t lost = v.successes_lost;
   s += ". It loses " + std::to_string(lost) + " success" + (lost == 1 ? "" : "es") + " on " +
        std::to_string(v.losses.size()) + " pair" + (v.losses.size() == 1 ? "" : "s") + ": ";
   for (std::size_t i = 0; i < v.losses.size(); ++i) {

@@ -97,6 +97,7 @@ struct StopVerdict {
     std::size_t lost = 0;
   };
   std::vector<Loss> losses;
+  std::size_t successes_lost = 0;  ///< the sum of their `lost`
 };
 
 /// Needs at least one pair with a run.

@@ -129,13 +129,11 @@ std::string write_stopping_study(const Store& store, const PairOrder& pairs,
     if (pooled.empty()) continue;
     const StopVerdict v = pool_stops(pooled, delta);
     const std::string sentence = verdict_sentence("CV", threshold, v);
-    std::size_t lost = 0;
-    for (const auto& l : v.losses) lost += l.lost;
     verdict_csv.rows.push_back({"cv", full(threshold), std::to_string(v.pairs), std::to_string(v.pairs_fired),
                                 std::to_string(v.runs), std::to_string(v.fired), full(v.saved_mean_fired),
                                 full(v.saved_share), std::to_string(v.premature), std::to_string(v.success_without),
                                 std::to_string(v.success_with), full(v.penalty_relative_median),
-                                full(v.penalty_relative_max), std::to_string(v.losses.size()), std::to_string(lost),
+                                full(v.penalty_relative_max), std::to_string(v.losses.size()), std::to_string(v.successes_lost),
                                 sentence});
     verdict_md += "- " + sentence + "\n";
   }

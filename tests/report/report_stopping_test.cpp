@@ -100,6 +100,7 @@ TEST(ReportStopping, VerdictPooledByHand) {
   EXPECT_EQ(v.losses[0].problem, "P");
   EXPECT_EQ(v.losses[0].solver, "A");
   EXPECT_EQ(v.losses[0].lost, 1u);
+  EXPECT_EQ(v.successes_lost, 1u);
   EXPECT_EQ(verdict_sentence("CV", 0.01, v),
             "The CV stop at 0.01 fires in 3 of 7 runs (1 of 2 solver x problem pairs), saving 45 % of their "
             "evaluations on average (19 % of all 7 runs' evaluations), with 2 premature stops; success at the "
