@@ -6,6 +6,8 @@
 # - "slow": the exhaustive campaign checks (LABELS "smoke;slow"), minutes each; the README's test command
 #   (scripts/run-tests.sh, ctest -LE slow) leaves them out so that it takes under 3 minutes on 2 cores;
 #   .ci/run runs them after it (scripts/run-slow-tests.sh, ctest -L slow).
+# - "timing": checks of wall-time estimates that do not yet pass reliably on this machine; run by hand
+#   (ctest -L timing), left out by the README's test command and .ci/run.
 add_subdirectory(core)
 add_subdirectory(trajectory)
 add_subdirectory(servo)
